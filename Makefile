@@ -1,0 +1,119 @@
+# ridgefit: plain GNU make, C11, objects out of tree under $(BUILD)/.
+# `make run` and `make test` first install missing Debian packages (.ci/deps.sh), so a newcomer
+# types two commands. See README.md for every target.
+
+BUILD  ?= build
+CC     ?= cc
+CXX    ?= c++
+PREFIX ?= /usr/local
+DESTDIR ?=
+OPT    ?= -O2
+SAN    ?=
+
+PKGS := libmodbus libgpiod liblzf inih
+PKG_CFLAGS = $(shell pkg-config --cflags $(PKGS) 2>/dev/null)
+PKG_LIBS   = $(shell pkg-config --libs $(PKGS) 2>/dev/null)
+
+WARN := -Wall -Wextra -Werror -Wshadow -Wdouble-promotion -Wconversion -Wstrict-prototypes \
+        -Wmissing-prototypes -Wvla -Wformat=2 -Wundef
+# -fno-math-errno lets sqrtf be one instruction and keeps the core free of libm on the target.
+CFLAGS_ALL = -std=c11 $(WARN) $(OPT) $(SAN) -g -fno-math-errno -D_DEFAULT_SOURCE -MMD -MP $(CFLAGS)
+# The core is stricter still: no libc headers beyond the freestanding ones, no builtin memset loops.
+CORE_CFLAGS = $(CFLAGS_ALL) -ffreestanding -fno-tree-loop-distribute-patterns
+LDLIBS_ALL = $(PKG_LIBS) -lm -lpthread $(LDLIBS)
+
+CORE_SRC  := $(wildcard core/*.c)
+HAL_SRC   := $(wildcard hal/*.c)
+BOARD_SRC := $(filter-out board/main.c,$(wildcard board/*.c))
+SIM_SRC   := $(filter-out sim/main_%.c,$(wildcard sim/*.c))
+TEST_SRC  := $(wildcard tests/test_*.c)
+
+obj = $(patsubst %.c,$(BUILD)/obj/%.o,$(1))
+CORE_OBJ  := $(call obj,$(CORE_SRC))
+HAL_OBJ   := $(call obj,$(HAL_SRC))
+BOARD_OBJ := $(call obj,$(BOARD_SRC))
+SIM_OBJ   := $(call obj,$(SIM_SRC))
+TEST_BIN  := $(patsubst tests/%.c,$(BUILD)/tests/%,$(TEST_SRC))
+
+BINS := $(BUILD)/ridgefit $(BUILD)/ridge-board $(BUILD)/ridge-sim
+LIBS := $(BUILD)/libboard.a $(BUILD)/libhal.a $(BUILD)/libhost.a $(BUILD)/libcore.a
+
+.PHONY: all run test tests bench sanitize fuzz check-embedded install clean deps deps-test
+.DEFAULT_GOAL := all
+
+all: $(BINS)
+
+$(BUILD)/obj/core/%.o: core/%.c
+	@mkdir -p $(dir $@)
+	$(CC) $(CORE_CFLAGS) -c $< -o $@
+
+$(BUILD)/obj/%.o: %.c
+	@mkdir -p $(dir $@)
+	$(CC) $(CFLAGS_ALL) $(PKG_CFLAGS) -c $< -o $@
+
+$(BUILD)/libcore.a: $(CORE_OBJ)
+$(BUILD)/libhal.a: $(HAL_OBJ)
+$(BUILD)/libboard.a: $(BOARD_OBJ)
+$(BUILD)/libhost.a: $(SIM_OBJ)
+$(LIBS):
+	@mkdir -p $(dir $@)
+	rm -f $@ && ar rcs $@ $^ $(if $^,,--)
+
+
+$(BUILD)/ridgefit: $(call obj,sim/main_ridgefit.c) $(LIBS)
+	$(CC) $(OPT) $(SAN) -g -o $@ $< -Wl,--start-group $(LIBS) -Wl,--end-group $(LDLIBS_ALL)
+$(BUILD)/ridge-sim: $(call obj,sim/main_ridge_sim.c) $(LIBS)
+	$(CC) $(OPT) $(SAN) -g -o $@ $< -Wl,--start-group $(LIBS) -Wl,--end-group $(LDLIBS_ALL)
+$(BUILD)/ridge-board: $(call obj,board/main.c) $(LIBS)
+	$(CC) $(OPT) $(SAN) -g -o $@ $< -Wl,--start-group $(LIBS) -Wl,--end-group $(LDLIBS_ALL)
+
+$(BUILD)/tests/%: $(call obj,tests/%.c) $(LIBS)
+	@mkdir -p $(dir $@)
+	$(CC) $(OPT) $(SAN) -g -o $@ $< -Wl,--start-group $(LIBS) -Wl,--end-group $(LDLIBS_ALL)
+$(BUILD)/obj/tests/%.o: tests/%.c
+	@mkdir -p $(dir $@)
+	$(CC) $(CFLAGS_ALL) -Wno-conversion -Wno-double-promotion $(PKG_CFLAGS) -c $< -o $@
+
+tests: $(BINS) $(TEST_BIN)
+
+deps:
+	@bash .ci/deps.sh build
+deps-test:
+	@bash .ci/deps.sh test
+
+# The main job: ridge-board on loopback, ridge-sim replaying the shipped recorded scan into it.
+run: deps
+	@$(MAKE) --no-print-directory all
+	@bash sim/run_demo.sh $(BUILD)
+
+test: deps-test
+	@$(MAKE) --no-print-directory tests
+	@BUILD=$(BUILD) bash tests/run.sh $(T)
+
+# The whole suite again under AddressSanitizer and UndefinedBehaviorSanitizer.
+sanitize: deps-test
+	@$(MAKE) --no-print-directory BUILD=build/san OPT=-O1 \
+	    SAN="-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all" tests
+	@BUILD=build/san ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 bash tests/run.sh $(T)
+
+FUZZ_SECONDS ?= 60
+fuzz: deps-test
+	@BUILD=$(BUILD) FUZZ_SECONDS=$(FUZZ_SECONDS) bash tests/fuzz/run.sh
+
+check-embedded: deps-test
+	@bash tests/check_embedded.sh $(BUILD)
+
+bench: deps-test
+	@$(MAKE) --no-print-directory all
+	@BUILD=$(BUILD) bash tests/bench/run.sh
+
+install: all
+	install -d $(DESTDIR)$(PREFIX)/bin $(DESTDIR)$(PREFIX)/share/ridgefit $(DESTDIR)$(PREFIX)/share/doc/ridgefit
+	install -m 755 $(BINS) $(DESTDIR)$(PREFIX)/bin/
+	install -m 644 $(wildcard board/*.conf) $(DESTDIR)$(PREFIX)/share/ridgefit/
+	install -m 644 README.md $(wildcard board/REGISTERS.md) $(DESTDIR)$(PREFIX)/share/doc/ridgefit/
+
+clean:
+	rm -rf $(BUILD) build/san build/fuzz
+
+-include $(shell find $(BUILD)/obj -name '*.d' 2>/dev/null)
