@@ -1,0 +1,116 @@
+// The fit's private working storage, declared by the caller (static) and handled only through
+// core/fit.h. Split out so fit.h reads as the contract; nothing here is API.
+#ifndef CORE_FIT_STATE_H
+#define CORE_FIT_STATE_H
+
+// Included from fit.h after fit_config, fit_stage, fit_candidate and fit_result are declared.
+#include <stdbool.h> // bool
+#include <stdint.h>  // uint32_t
+#include "bins.h"    // bins
+#include "geom.h"    // pose
+#include "ridge.h"   // ridge_template
+
+// Multi-start runs AUTO may try (the chosen candidate, then yaw perturbations, then other candidates).
+#define FIT_RUNS_MAX (FIT_CANDIDATES_MAX + 2u)
+
+typedef enum fit_phase {
+    FIT_PHASE_IDLE = 0, // not begun (or begin failed)
+    FIT_PHASE_STAGE,    // running the stage table of the current run
+    FIT_PHASE_FINAL,    // computing the reported measures
+    FIT_PHASE_DONE,     // result ready
+    FIT_PHASE_NO_RIDGE, // ended with no ridge
+} fit_phase;
+
+// The coordinate-descent pattern search over the parameter vector v.
+typedef struct fit_minimiser {
+    float v[FIT_PARAMS_MAX];    // pose moves (local, relative to fit_state.ref) and intrinsic values
+    float step[FIT_PARAMS_MAX]; // current step per parameter
+    float tol[FIT_PARAMS_MAX];  // a parameter has converged when its step is below this
+    float lo[FIT_PARAMS_MAX], hi[FIT_PARAMS_MAX];
+    uint32_t free_mask;         // stage mask minus locks
+    uint32_t k;                 // parameter under trial
+    int32_t dir;                // +1 then -1
+    uint32_t idle;              // consecutive parameters without improvement (a full cycle: converged)
+    float cost;                 // objective at v
+    float M;                    // plain M at v
+    bool cost_valid;
+} fit_minimiser;
+
+// A starting point for one run.
+typedef struct fit_start {
+    pose pose;                  // template local -> stored coordinates
+    float intr[FIT_PARAMS_MAX]; // values of FIT_H..FIT_LEN (pose entries unused)
+    float h_sign;               // +1 ridge, -1 groove (AUTO's guard keeps it)
+    float h_min_abs;            // AUTO guard: |h| may not go below this during the search (0: none)
+} fit_start;
+
+typedef struct fit_state {
+    fit_phase phase;
+    fit_config cfg;
+    const bins *scan;
+    uint32_t m_full;
+
+    // Scale of the scan (stored frame).
+    float spacing, extent, noise_sigma, zspan;
+    float bb_lo[3], bb_hi[3];
+    float r_max;                // distance cap for the nearest-point queries
+    float guard_weight;         // weight of the footprint term (0: plain M, the paper's objective)
+
+    // Base plane of the initialisation.
+    float centroid[3], plane_u[3], plane_v[3], plane_n[3];
+
+    // Fixed-stride scan subset: initialisation and footprint guard.
+    uint32_t sub_n;
+    uint32_t sub_idx[FIT_SUBSET_MAX];
+    float sub_h[FIT_SUBSET_MAX];   // initialisation scratch: heights above the base
+    float sub_c[FIT_SUBSET_MAX];   // initialisation scratch: across coordinate
+
+    // Initialisation scratch: binned profile.
+    float prof_sum[FIT_PROFILE_BINS_MAX];
+    float prof_cnt[FIT_PROFILE_BINS_MAX];
+    float prof_mean[FIT_PROFILE_BINS_MAX];
+
+    uint32_t cand_n;
+    fit_candidate cand[FIT_CANDIDATES_MAX];
+
+    // Runs and stages.
+    uint32_t runs_n, run;
+    fit_start runs[FIT_RUNS_MAX];
+    const fit_stage *stages;
+    uint32_t stages_n, stage;
+    uint32_t stage_evals;
+    uint64_t stage_t0;
+    uint32_t stage_m;            // template points of the current stage
+    uint32_t stage_sub;          // subset points of the current stage's guard
+    fit_minimiser mn;
+    pose ref;                    // reference pose of the current stage (moves are relative to it)
+    float h_sign, h_min_abs;
+
+    // Best over runs (complete parameter sets).
+    bool best_valid;
+    float best_cost;
+    pose best_pose;
+    float best_intr[FIT_PARAMS_MAX];
+    bool run_best_valid;
+
+    // Template buffers: tmpl[tcur] holds the sample for (tkey, tkey_m); the other takes trials.
+    ridge_template tmpl[2];
+    uint32_t tcur;
+    bool tkey_valid;
+    float tkey[FIT_PARAMS_MAX];
+    uint32_t tkey_m;
+    float wx[TEMPLATE_POINTS_MAX], wy[TEMPLATE_POINTS_MAX], wz[TEMPLATE_POINTS_MAX];
+    uint32_t hints[TEMPLATE_POINTS_MAX];
+    float scratch[TEMPLATE_POINTS_MAX];
+    uint32_t tcell_start[FIT_TEMPLATE_CELLS_MAX + 1u];
+    uint32_t tcursor[FIT_TEMPLATE_CELLS_MAX];
+
+    // Budgets, control, outcome.
+    uint32_t evals, evals_max;
+    uint64_t t0;
+    bool suspended, aborted, stepped;
+    fit_stop stop;
+    fit_result result;
+} fit_state;
+
+#endif
