@@ -1,0 +1,17 @@
+// Shared between the hal/modbus_srv_*.c files only: answering one received frame.
+#ifndef HAL_MODBUS_SRV_PRIV_H
+#define HAL_MODBUS_SRV_PRIV_H
+
+#include <stdint.h>     // uint8_t
+#include "modbus_srv.h" // modbus_srv
+
+// Pre-parses the frame q[0..len) just received on s->mb, calls the handler and sends the answer.
+// @retval 1   answered (data or exception)
+// @retval 0   nothing to answer (RTU broadcast)
+// @retval -1  the frame is malformed beyond answering, or the reply could not be sent: drop the client
+int modbus_srv_answer(modbus_srv *s, const uint8_t *q, int len);
+
+// Byte timeout for every context: how long a half frame may stall the loop.
+#define MODBUS_SRV_BYTE_TIMEOUT_US 30000u
+
+#endif

@@ -1,0 +1,214 @@
+// The transport-independent half of hal/modbus_srv.h: pre-parsing requests, answering through the
+// caller's callbacks with libmodbus building the frames, and the select/service/drop loop.
+// libmodbus 3.1.6 has no per-request callback, so a request is answered by pointing a one-off
+// modbus_mapping_t window at exactly the registers the request names (filled by the read callback,
+// or already validated and applied by the write callback) and letting modbus_reply frame it.
+#include <errno.h>            // errno
+#include <string.h>           // memset
+#include <sys/socket.h>       // accept
+#include <unistd.h>           // close
+#include <modbus.h>           // modbus_receive, modbus_reply, modbus_reply_exception
+#include "log.h"              // log_debug
+#include "modbus_srv_priv.h"  // modbus_srv_answer
+
+static uint16_t be16(const uint8_t *p) { return (uint16_t)((p[0] << 8) | p[1]); }
+
+static int answer_exception(modbus_srv *s, const uint8_t *q, int code) {
+    s->stats.requests++;
+    s->stats.exceptions++;
+    return modbus_reply_exception((modbus_t *)s->mb, q, (unsigned)code) < 0 ? -1 : 1;
+}
+
+static int answer_window(modbus_srv *s, const uint8_t *q, int len, int fc, uint16_t addr, uint16_t n,
+                         uint16_t *regs) {
+    modbus_mapping_t win;
+    memset(&win, 0, sizeof win);
+    if (fc == 4) {
+        win.start_input_registers = addr;
+        win.nb_input_registers = n;
+        win.tab_input_registers = regs;
+    } else {
+        win.start_registers = addr;
+        win.nb_registers = n;
+        win.tab_registers = regs;
+    }
+    s->stats.requests++;
+    return modbus_reply((modbus_t *)s->mb, q, len, &win) < 0 ? -1 : 1;
+}
+
+int modbus_srv_answer(modbus_srv *s, const uint8_t *q, int len) {
+    static uint16_t regs[MODBUS_MAX_READ_REGISTERS];
+    modbus_t *mb = (modbus_t *)s->mb;
+    int hl = modbus_get_header_length(mb);
+    if (len < hl + 1)
+        return -1;
+    if (!s->rtu && (q[2] != 0 || q[3] != 0))
+        return -1; // MBAP protocol id must be 0: this peer does not speak Modbus TCP
+    if (s->rtu && q[0] == 0) {
+        s->stats.ignored++; // broadcast: a reply is forbidden, and executing unseen writes is unsafe
+        return 0;
+    }
+    int fc = q[hl];
+    if (fc != 3 && fc != 4 && fc != 6 && fc != 16)
+        return answer_exception(s, q, MODBUS_SRV_ILLEGAL_FUNCTION);
+    if (len < hl + 5)
+        return -1;
+    uint16_t addr = be16(q + hl + 1);
+    uint16_t n = be16(q + hl + 3); // FC06: the value
+    int rc;
+    if (fc == 3 || fc == 4) {
+        if (n < 1 || n > MODBUS_MAX_READ_REGISTERS)
+            return answer_exception(s, q, MODBUS_SRV_ILLEGAL_VALUE);
+        if ((uint32_t)addr + n > 65536u)
+            return answer_exception(s, q, MODBUS_SRV_ILLEGAL_ADDRESS);
+        rc = s->handler.read(s->handler.ctx, fc, addr, n, regs);
+        if (rc != MODBUS_SRV_OK)
+            return answer_exception(s, q, rc);
+        return answer_window(s, q, len, fc, addr, n, regs);
+    }
+    if (fc == 6) {
+        regs[0] = n;
+        rc = s->handler.write(s->handler.ctx, fc, addr, 1, regs);
+        if (rc != MODBUS_SRV_OK)
+            return answer_exception(s, q, rc);
+        return answer_window(s, q, len, fc, addr, 1, regs);
+    }
+    // FC16: quantity, byte count, values; libmodbus has read exactly byte-count bytes after them.
+    if (len < hl + 6)
+        return -1;
+    int bytes = q[hl + 5];
+    if (n < 1 || n > MODBUS_MAX_WRITE_REGISTERS || bytes != 2 * n)
+        return answer_exception(s, q, MODBUS_SRV_ILLEGAL_VALUE);
+    if (len < hl + 6 + bytes)
+        return -1;
+    if ((uint32_t)addr + n > 65536u)
+        return answer_exception(s, q, MODBUS_SRV_ILLEGAL_ADDRESS);
+    for (uint16_t i = 0; i < n; i++)
+        regs[i] = be16(q + hl + 6 + 2 * i);
+    rc = s->handler.write(s->handler.ctx, fc, addr, n, regs);
+    if (rc != MODBUS_SRV_OK)
+        return answer_exception(s, q, rc);
+    return answer_window(s, q, len, fc, addr, n, regs);
+}
+
+int modbus_srv_fds(const modbus_srv *s, fd_set *set, int max_fd) {
+    if (s->listen_fd >= 0) {
+        FD_SET(s->listen_fd, set);
+        if (s->listen_fd > max_fd)
+            max_fd = s->listen_fd;
+    }
+    for (unsigned i = 0; i < MODBUS_SRV_CLIENTS_MAX; i++) {
+        int fd = s->client_fd[i];
+        if (fd < 0)
+            continue;
+        FD_SET(fd, set);
+        if (fd > max_fd)
+            max_fd = fd;
+    }
+    return max_fd;
+}
+
+static void client_drop(modbus_srv *s, unsigned i, const char *why) {
+    log_info("modbus: client %u dropped (%s)", i, why);
+    close(s->client_fd[i]);
+    s->client_fd[i] = -1;
+    s->stats.dropped++;
+}
+
+static void tcp_accept(modbus_srv *s, uint64_t now_us) {
+    int fd = accept(s->listen_fd, NULL, NULL);
+    if (fd < 0)
+        return; // the peer gave up between select and accept: nothing to do
+    for (unsigned i = 0; i < MODBUS_SRV_CLIENTS_MAX; i++) {
+        if (s->client_fd[i] >= 0)
+            continue;
+        s->client_fd[i] = fd;
+        s->client_seen_us[i] = now_us;
+        s->stats.accepted++;
+        log_info("modbus: client %u connected", i);
+        return;
+    }
+    log_warn("modbus: connection refused: all %u client slots in use", MODBUS_SRV_CLIENTS_MAX);
+    close(fd);
+    s->stats.refused++;
+}
+
+static int serve_one(modbus_srv *s, unsigned i, uint64_t now_us) {
+    uint8_t q[MODBUS_SRV_FRAME_MAX];
+    modbus_t *mb = (modbus_t *)s->mb;
+    modbus_set_socket(mb, s->client_fd[i]);
+    int len = modbus_receive(mb, q);
+    if (len == 0) {
+        s->stats.ignored++; // RTU: a frame for another unit
+        return 0;
+    }
+    if (len < 0) {
+        if (s->rtu) {
+            log_debug("modbus: rtu frame discarded: %s", modbus_strerror(errno));
+            modbus_flush(mb);
+            return 0;
+        }
+        client_drop(s, i, errno == ETIMEDOUT ? "half frame" : modbus_strerror(errno));
+        return 0;
+    }
+    s->client_seen_us[i] = now_us;
+    int rc = modbus_srv_answer(s, q, len);
+    if (rc < 0 && !s->rtu)
+        client_drop(s, i, "malformed frame or send failed");
+    return rc > 0 ? 1 : 0;
+}
+
+int modbus_srv_service(modbus_srv *s, const fd_set *readable, uint64_t now_us) {
+    int answered = 0;
+    for (unsigned i = 0; i < MODBUS_SRV_CLIENTS_MAX; i++) {
+        if (s->client_fd[i] < 0)
+            continue;
+        if (FD_ISSET(s->client_fd[i], readable)) {
+            answered += serve_one(s, i, now_us);
+        } else if (!s->rtu && s->idle_ms && now_us - s->client_seen_us[i] > (uint64_t)s->idle_ms * 1000u) {
+            client_drop(s, i, "idle");
+        }
+    }
+    if (s->listen_fd >= 0 && FD_ISSET(s->listen_fd, readable))
+        tcp_accept(s, now_us);
+    return answered;
+}
+
+int modbus_srv_poll(modbus_srv *s, uint32_t timeout_us, uint64_t now_us) {
+    fd_set set;
+    FD_ZERO(&set);
+    int max_fd = modbus_srv_fds(s, &set, -1);
+    struct timeval tv = {.tv_sec = (time_t)(timeout_us / 1000000u), .tv_usec = (suseconds_t)(timeout_us % 1000000u)};
+    int rc = select(max_fd + 1, &set, NULL, NULL, &tv);
+    if (rc < 0)
+        return -errno;
+    if (rc == 0)
+        FD_ZERO(&set);
+    return modbus_srv_service(s, &set, now_us);
+}
+
+unsigned modbus_srv_clients(const modbus_srv *s) {
+    unsigned n = 0;
+    for (unsigned i = 0; i < MODBUS_SRV_CLIENTS_MAX; i++)
+        n += s->client_fd[i] >= 0;
+    return n;
+}
+
+void modbus_srv_close(modbus_srv *s) {
+    if (!s || !s->mb)
+        return; // zeroed, or already closed: the open functions release everything on failure
+    for (unsigned i = 0; i < MODBUS_SRV_CLIENTS_MAX; i++) {
+        if (s->client_fd[i] >= 0 && !s->rtu)
+            close(s->client_fd[i]);
+        s->client_fd[i] = -1;
+    }
+    if (s->listen_fd >= 0)
+        close(s->listen_fd);
+    s->listen_fd = -1;
+    if (s->mb) {
+        if (s->rtu)
+            modbus_close((modbus_t *)s->mb);
+        modbus_free((modbus_t *)s->mb);
+    }
+    s->mb = NULL;
+}
