@@ -6,7 +6,7 @@
 #define CORE_BINS_H
 
 #include <stdint.h> // uint32_t
-#include "config.h" // BINS_CELLS_MAX, BINS_AXIS_MAX
+#include "config.h" // BINS_CELLS_MAX, BINS_AXIS_MAX, CLOUD_POINTS_MAX
 #include "err.h"    // core_err
 
 #define BINS_NO_HINT UINT32_MAX
@@ -21,21 +21,31 @@ typedef struct bins {
     float lo[3];           // grid corner (minimum)
     float cell;            // cell edge length
     float inv_cell;
+    float slack;           // rounding margin added to cell boxes so pruning never drops the nearest point
 } bins;
 
 // Storage for a grid of `cells` cells, to declare static next to the points it indexes.
+// At the defaults this is 128 KB, 2 bytes per scan point at CLOUD_POINTS_MAX: with the cloud's 12,
+// the scan costs BINS_BYTES_PER_POINT = 14 bytes of static RAM per point, all in.
 typedef struct bins_storage {
     uint32_t cell_start[BINS_CELLS_MAX + 1u];
     uint32_t cursor[BINS_CELLS_MAX];
 } bins_storage;
 
+#define BINS_STORAGE_BYTES ((2u * BINS_CELLS_MAX + 1u) * 4u)
+#define BINS_BYTES_PER_POINT (12u + (BINS_STORAGE_BYTES + CLOUD_POINTS_MAX - 1u) / CLOUD_POINTS_MAX)
+
 // Builds the grid over n points: picks the cell size from the point density (a flat 2.5D scan gets
 // cells sized for its area, not its volume), then permutes x, y, z into cell order.
 // cell_size > 0 forces that cell size (grown if the cell count would exceed cells_max); 0 chooses.
+// The cell is grown (x1.25 steps) until nx*ny*nz <= cells_max and every axis <= BINS_AXIS_MAX.
+// cell_start needs cells_max + 1 entries, cursor cells_max; b keeps pointers to all five arrays,
+// so they must outlive it. On an error nothing has been permuted.
 // @retval CORE_OK
 // @retval CORE_ERR_ARG    a NULL pointer, cells_max == 0, or cell_size < 0 / not finite
 // @retval CORE_ERR_EMPTY  n == 0
 // @retval CORE_ERR_NAN    a coordinate is not finite (checked before anything is permuted)
+// @retval CORE_ERR_CAPACITY n == UINT32_MAX (that index is BINS_NO_HINT)
 core_err bins_build(bins *b, float *x, float *y, float *z, uint32_t n,
                     uint32_t *cell_start, uint32_t *cursor, uint32_t cells_max, float cell_size);
 
@@ -44,10 +54,14 @@ core_err bins_build(bins *b, float *x, float *y, float *z, uint32_t n,
 // robust to outliers); pass a non-finite or huge r_max for the plain nearest neighbour.
 // hint (may be NULL): in, a point index believed to be near q (BINS_NO_HINT for none), used as the
 // first upper bound (the paper's reuse between nearby p); out, the index of the nearest point found
-// (unchanged when the result is capped).
+// (unchanged when the result is capped). A hint >= n (stale) is ignored; a far one only costs time.
+// A NaN or infinite query coordinate returns NaN. b must have been built (CORE_ASSERT).
+// Cost: the query's own cell, then Chebyshev shells of cells around it clipped to the ball of the
+// best distance so far, stopping when the next shell is farther than that distance.
 float bins_nearest(const bins *b, float qx, float qy, float qz, float r_max, uint32_t *hint);
 
-// Brute-force nearest distance over the same points, the oracle for tests and benchmarks.
+// Brute-force nearest distance over the same points, the oracle for tests and benchmarks; rounds the
+// squared distance exactly as bins_nearest does, so the two are bit-equal on the same host.
 float bins_nearest_brute(const bins *b, float qx, float qy, float qz);
 
 #endif

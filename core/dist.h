@@ -23,19 +23,24 @@ typedef struct dist_query {
     uint32_t m;
     float r_max;            // distance cap passed to bins_nearest (INFINITY: none)
     uint32_t *hints;        // m warm-start hints in/out, or NULL
-    float trim;             // fraction in [0, 1) of the worst points left out of M_trim
-    float *scratch;         // m floats, needed only when trim > 0
+    float trim;             // fraction in [0, 1) of the worst points left out of M_trim: the
+                            // floor(trim * m) largest distances (ties at the threshold kept in index order)
+    float *scratch;         // needed only when trim > 0: m floats, 2 m when weight != NULL
 } dist_query;
 
-// T -> S distances.
+// T -> S distances. The template points must be in the scan bins' frame (the cloud's stored,
+// re-centred coordinates). M_trim is weighted like M. All sums are compensated.
 // @retval CORE_OK
-// @retval CORE_ERR_ARG    NULL pointers, trim outside [0, 1), trim > 0 without scratch, negative weight
-// @retval CORE_ERR_EMPTY  m == 0 or the scan is empty
+// @retval CORE_ERR_ARG    NULL pointers, trim outside [0, 1), trim > 0 without scratch, negative weight,
+//                         all weights zero
+// @retval CORE_ERR_NAN    a template coordinate or weight is NaN or infinite
+// @retval CORE_ERR_EMPTY  m == 0 or the scan is empty (not built)
 core_err dist_template_to_scan(const bins *scan, const dist_query *q, dist_stats *out);
 
 // Directed Hausdorff H(A, B) from the points of A (arrays, na points) to the points of B (in bins):
-// used for H(S_f, T) with the template in a bins of its own.
-// @retval CORE_OK / CORE_ERR_ARG / CORE_ERR_EMPTY
+// used for H(S_f, T) with the template in a bins of its own. Each query is warm-started from the
+// previous point's nearest, so ordered A (scan order, grid order) is fastest.
+// @retval CORE_OK / CORE_ERR_ARG (NULL) / CORE_ERR_EMPTY (na == 0 or b empty) / CORE_ERR_NAN
 core_err dist_directed_max(const float *ax, const float *ay, const float *az, uint32_t na,
                            const bins *b, float *out_H);
 

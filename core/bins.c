@@ -1,0 +1,322 @@
+// Static bins: cell size from the point density, an in-place counting sort into cell order, and an
+// exact nearest-neighbour query that visits Chebyshev shells around the query's cell, clipped to the
+// ball of the best distance so far, and stops as soon as no unvisited cell can hold anything closer.
+#include "bins.h"  // bins, bins_build, bins_nearest
+#include "check.h" // CORE_ASSERT
+#include "fmath.h" // fm_isfinite, fm_sqrtf
+
+#include <stdbool.h> // bool
+
+// A surface scan counts as flat (2.5D: cells sized for its area) while its smallest extent is under
+// this many area-sized cells. A real volume cloud is thicker and gets cells sized for its volume.
+#define BINS_FLAT_RATIO 8.0f
+// Growth factor and step bound when the chosen cell gives too many cells: the cell is floored at
+// 1e-6 of the extent, and 1.25^200 >> 1e6, so the loop always ends with a grid that fits.
+#define BINS_GROW 1.25f
+#define BINS_GROW_STEPS_MAX 200u
+// Bisection steps for the cube root of the volume rule (interval shrinks 2^-40).
+#define BINS_CBRT_STEPS 40u
+// +infinity without <math.h>.
+#define BINS_INF __builtin_inff()
+// Relative rounding slack: cell boxes are treated as this much larger (times the coordinate
+// magnitude) so that float rounding in cell assignment can never prune a cell holding the nearest point.
+#define BINS_SLACK_REL 9.5367431640625e-7f // 2^-20
+
+// Squared distance, written once so bins_nearest and bins_nearest_brute round identically.
+static inline float bins_d2(const bins *b, uint32_t i, float qx, float qy, float qz) {
+    float dx = b->x[i] - qx, dy = b->y[i] - qy, dz = b->z[i] - qz;
+    return dx * dx + dy * dy + dz * dz;
+}
+
+// Cell index along one axis for grid coordinate g (already (v - lo) / cell), clamped to [0, n).
+static inline uint32_t bins_axis_index(float g, uint32_t n) {
+    if (!(g > 0.0f)) return 0u; // also catches NaN
+    if (g >= (float)n) return n - 1u;
+    uint32_t i = (uint32_t)g;
+    return i < n ? i : n - 1u;
+}
+
+static inline uint32_t bins_cell_of(const bins *b, float x, float y, float z) {
+    uint32_t ix = bins_axis_index((x - b->lo[0]) * b->inv_cell, b->nx);
+    uint32_t iy = bins_axis_index((y - b->lo[1]) * b->inv_cell, b->ny);
+    uint32_t iz = bins_axis_index((z - b->lo[2]) * b->inv_cell, b->nz);
+    return (iz * b->ny + iy) * b->nx + ix;
+}
+
+// Cells along an axis of extent e for cell size c (at least 1), saturating instead of overflowing.
+static uint32_t bins_axis_cells(float e, float c) {
+    float k = e / c;
+    if (!(k < 1.0e9f)) return 1000000000u;
+    return (uint32_t)k + 1u;
+}
+
+// Cube root of v in [lo, hi] by bisection (no libm in the core).
+static float bins_cbrt_in(float v, float lo, float hi) {
+    for (uint32_t s = 0u; s < BINS_CBRT_STEPS; s++) {
+        float mid = 0.5f * (lo + hi);
+        if (mid * mid * mid < v)
+            lo = mid;
+        else
+            hi = mid;
+    }
+    return 0.5f * (lo + hi);
+}
+
+// Cell edge that gives about BINS_POINTS_PER_CELL points per occupied cell: by length for a line,
+// by area for a flat (2.5D) set, by volume otherwise. e holds the three extents.
+static float bins_cell_from_density(const float e[3], uint32_t n) {
+    float e1 = e[0], e2 = e[1], e3 = e[2];
+    // Sort descending: e1 >= e2 >= e3.
+    if (e2 > e1) { float t = e1; e1 = e2; e2 = t; }
+    if (e3 > e2) { float t = e2; e2 = e3; e3 = t; }
+    if (e2 > e1) { float t = e1; e1 = e2; e2 = t; }
+    if (!(e1 > 0.0f)) return 1.0f; // all points coincident: one cell of any size
+    float cells = (float)n / BINS_POINTS_PER_CELL;
+    if (cells <= 1.0f) return e1;
+    float c1 = e1 / cells;
+    if (c1 >= e2) return c1; // a line (or nearly)
+    float c2 = fm_sqrtf(e1 / cells * e2);
+    if (e3 < BINS_FLAT_RATIO * c2) return c2; // flat: a surface scan
+    // Volume: c^3 = e1 e2 e3 / cells, and c lies between c2 and e3 (c2 < e3 here).
+    return bins_cbrt_in(c2 * c2 * e3, c2, e3);
+}
+
+core_err bins_build(bins *b, float *x, float *y, float *z, uint32_t n,
+                    uint32_t *cell_start, uint32_t *cursor, uint32_t cells_max, float cell_size) {
+    if (!b || !x || !y || !z || !cell_start || !cursor || cells_max == 0u) return CORE_ERR_ARG;
+    if (!fm_isfinite(cell_size) || cell_size < 0.0f) return CORE_ERR_ARG;
+    if (n == 0u) return CORE_ERR_EMPTY;
+    if (n == BINS_NO_HINT) return CORE_ERR_CAPACITY; // the index value is reserved
+    float lo[3] = {x[0], y[0], z[0]}, hi[3] = {x[0], y[0], z[0]};
+    for (uint32_t i = 0u; i < n; i++) {
+        if (!fm_isfinite(x[i]) || !fm_isfinite(y[i]) || !fm_isfinite(z[i])) return CORE_ERR_NAN;
+        lo[0] = fm_minf(lo[0], x[i]);
+        hi[0] = fm_maxf(hi[0], x[i]);
+        lo[1] = fm_minf(lo[1], y[i]);
+        hi[1] = fm_maxf(hi[1], y[i]);
+        lo[2] = fm_minf(lo[2], z[i]);
+        hi[2] = fm_maxf(hi[2], z[i]);
+    }
+    float e[3], mag = 0.0f;
+    for (uint32_t k = 0u; k < 3u; k++) {
+        e[k] = hi[k] - lo[k];
+        if (!fm_isfinite(e[k])) return CORE_ERR_NAN; // extent beyond float range
+        mag = fm_maxf(mag, fm_maxf(fm_absf(lo[k]), fm_absf(hi[k])));
+    }
+    float emax = fm_maxf(e[0], fm_maxf(e[1], e[2]));
+    float cell = cell_size > 0.0f ? cell_size : bins_cell_from_density(e, n);
+    // A cell far below the coordinates' resolution would make indices meaningless.
+    cell = fm_maxf(cell, fm_maxf(emax, mag) * 1.0e-6f);
+    if (!(cell > 1.0e-30f)) cell = 1.0f;
+    uint32_t nx = 1u, ny = 1u, nz = 1u;
+    bool fits = false;
+    for (uint32_t s = 0u; s < BINS_GROW_STEPS_MAX && !fits; s++) {
+        nx = bins_axis_cells(e[0], cell);
+        ny = bins_axis_cells(e[1], cell);
+        nz = bins_axis_cells(e[2], cell);
+        uint64_t total = (uint64_t)nx * ny * nz;
+        fits = total <= cells_max && nx <= BINS_AXIS_MAX && ny <= BINS_AXIS_MAX && nz <= BINS_AXIS_MAX;
+        if (!fits) cell *= BINS_GROW;
+    }
+    if (!fits) return CORE_ERR_CAPACITY; // unreachable for finite extents; kept as a guard
+    b->x = x;
+    b->y = y;
+    b->z = z;
+    b->n = n;
+    b->cell_start = cell_start;
+    b->cursor = cursor;
+    b->cells_max = cells_max;
+    b->nx = nx;
+    b->ny = ny;
+    b->nz = nz;
+    for (uint32_t k = 0u; k < 3u; k++) b->lo[k] = lo[k];
+    b->cell = cell;
+    b->inv_cell = 1.0f / cell;
+    b->slack = (mag + emax) * BINS_SLACK_REL;
+    uint32_t cells = nx * ny * nz;
+
+    // Counting sort, American-flag style: count, prefix sums, then swap each point straight into
+    // its cell's next free slot. Every swap settles one point for good, so at most 2n steps.
+    for (uint32_t c = 0u; c < cells; c++) cursor[c] = 0u;
+    for (uint32_t i = 0u; i < n; i++) cursor[bins_cell_of(b, x[i], y[i], z[i])]++;
+    cell_start[0] = 0u;
+    for (uint32_t c = 0u; c < cells; c++) {
+        cell_start[c + 1u] = cell_start[c] + cursor[c];
+        cursor[c] = cell_start[c];
+    }
+    uint64_t steps = 0u;
+    const uint64_t steps_max = 2u * (uint64_t)n + cells;
+    for (uint32_t c = 0u; c < cells; c++) {
+        while (cursor[c] < cell_start[c + 1u]) {
+            CORE_ASSERT(++steps <= steps_max);
+            uint32_t i = cursor[c];
+            uint32_t d = bins_cell_of(b, x[i], y[i], z[i]);
+            if (d == c) {
+                cursor[c]++;
+                continue;
+            }
+            uint32_t j = cursor[d]++;
+            float t;
+            t = x[i]; x[i] = x[j]; x[j] = t;
+            t = y[i]; y[i] = y[j]; y[j] = t;
+            t = z[i]; z[i] = z[j]; z[j] = t;
+        }
+    }
+    return CORE_OK;
+}
+
+// Distance from coordinate q to the slab [a, a + w] widened by s on both sides (0 inside).
+static inline float bins_gap(float q, float a, float w, float s) {
+    float below = (a - s) - q, above = q - (a + w + s);
+    return below > 0.0f ? below : (above > 0.0f ? above : 0.0f);
+}
+
+// The k-th index of [lo, hi] in order of distance from c (c, c-1, c+1, ...; then the longer side):
+// rows nearest the query first, so the best distance shrinks early and prunes more.
+static inline int32_t bins_order(int32_t c, int32_t lo, int32_t hi, int32_t k) {
+    if (c <= lo) return lo + k;
+    if (c >= hi) return hi - k;
+    int32_t below = c - lo, above = hi - c, m = below < above ? below : above;
+    if (k <= 2 * m) {
+        int32_t h = (k + 1) >> 1;
+        return (k & 1) ? c - h : c + h;
+    }
+    return below > above ? c - (k - m) : c + (k - m);
+}
+
+// Scans points [i0, i1) for anything closer than *best2.
+static inline void bins_scan(const bins *b, uint32_t i0, uint32_t i1, float qx, float qy, float qz,
+                             float *best2, uint32_t *bi) {
+    const float *X = b->x, *Y = b->y, *Z = b->z;
+    float bb = *best2;
+    uint32_t bj = *bi;
+    for (uint32_t i = i0; i < i1; i++) {
+        float dx = X[i] - qx, dy = Y[i] - qy, dz = Z[i] - qz;
+        float d2 = dx * dx + dy * dy + dz * dz;
+        if (d2 < bb) {
+            bb = d2;
+            bj = i;
+        }
+    }
+    *best2 = bb;
+    *bi = bj;
+}
+
+float bins_nearest(const bins *b, float qx, float qy, float qz, float r_max, uint32_t *hint) {
+    CORE_ASSERT(b != 0 && b->n > 0u && b->cell_start != 0);
+    if (!fm_isfinite(qx) || !fm_isfinite(qy) || !fm_isfinite(qz)) return (qx - qx) + (qy - qy) + (qz - qz); // NaN
+    const bool capped = fm_isfinite(r_max) && r_max >= 0.0f;
+    float best2 = capped ? r_max * r_max : BINS_INF;
+    uint32_t bi = BINS_NO_HINT;
+    if (hint && *hint < b->n) {
+        float d2 = bins_d2(b, *hint, qx, qy, qz);
+        if (d2 < best2) {
+            best2 = d2;
+            bi = *hint;
+        }
+    }
+    const float cell = b->cell, inv = b->inv_cell;
+    const float lx = b->lo[0], ly = b->lo[1], lz = b->lo[2];
+    const int32_t nx = (int32_t)b->nx, ny = (int32_t)b->ny, nz = (int32_t)b->nz;
+    const float gx = (qx - lx) * inv, gy = (qy - ly) * inv, gz = (qz - lz) * inv;
+    const int32_t cx = (int32_t)bins_axis_index(gx, b->nx);
+    const int32_t cy = (int32_t)bins_axis_index(gy, b->ny);
+    const int32_t cz = (int32_t)bins_axis_index(gz, b->nz);
+    // Rounding slack for this query: the grid's own plus a share of the query's magnitude.
+    const float qs = b->slack + (fm_absf(qx) + fm_absf(qy) + fm_absf(qz)) * BINS_SLACK_REL;
+    const uint32_t *cs = b->cell_start;
+    int32_t r_last = nx;
+    if (ny > r_last) r_last = ny;
+    if (nz > r_last) r_last = nz;
+
+    for (int32_t r = 0; r < r_last; r++) {
+        // Shell r clipped to the cells meeting the ball of radius sqrt(best2) (+ slack).
+        int32_t x0 = cx - r, x1 = cx + r, y0 = cy - r, y1 = cy + r, z0 = cz - r, z1 = cz + r;
+        int32_t a;
+        if (best2 < BINS_INF) {
+            float rad = (fm_sqrtf(best2) + qs) * inv;
+            a = (int32_t)bins_axis_index(gx - rad, b->nx); if (a > x0) x0 = a;
+            a = (int32_t)bins_axis_index(gx + rad, b->nx); if (a < x1) x1 = a;
+            a = (int32_t)bins_axis_index(gy - rad, b->ny); if (a > y0) y0 = a;
+            a = (int32_t)bins_axis_index(gy + rad, b->ny); if (a < y1) y1 = a;
+            a = (int32_t)bins_axis_index(gz - rad, b->nz); if (a > z0) z0 = a;
+            a = (int32_t)bins_axis_index(gz + rad, b->nz); if (a < z1) z1 = a;
+        } else {
+            if (x0 < 0) x0 = 0;
+            if (x1 > nx - 1) x1 = nx - 1;
+            if (y0 < 0) y0 = 0;
+            if (y1 > ny - 1) y1 = ny - 1;
+            if (z0 < 0) z0 = 0;
+            if (z1 > nz - 1) z1 = nz - 1;
+        }
+        // Rows off the shell's y and z faces add only their end cells; when both ends are clipped
+        // away only the face rows remain, so the y loop shrinks to two rows.
+        const bool x_ends = (cx - r >= x0) || (cx + r <= x1);
+        for (int32_t kz = 0; kz <= z1 - z0; kz++) {
+            const int32_t iz = bins_order(cz, z0, z1, kz);
+            const float gzb = bins_gap(qz, lz + (float)iz * cell, cell, qs);
+            const float dz2 = gzb * gzb;
+            if (dz2 >= best2) continue;
+            const bool zface = iz == cz - r || iz == cz + r;
+            const int32_t ky_last = (zface || x_ends) ? y1 - y0 : (y0 <= y1 ? 1 : -1);
+            for (int32_t ky = 0; ky <= ky_last; ky++) {
+                int32_t iy;
+                if (zface || x_ends) {
+                    iy = bins_order(cy, y0, y1, ky);
+                } else {
+                    iy = ky == 0 ? cy - r : cy + r;
+                    if (iy < y0 || iy > y1) continue;
+                }
+                const float gyb = bins_gap(qy, ly + (float)iy * cell, cell, qs);
+                const float dyz2 = dz2 + gyb * gyb;
+                if (dyz2 >= best2) continue;
+                const uint32_t row = ((uint32_t)iz * (uint32_t)ny + (uint32_t)iy) * (uint32_t)nx;
+                if (zface || iy == cy - r || iy == cy + r) {
+                    // On a face: the whole clipped row is in the shell, one contiguous run of points.
+                    if (x0 <= x1) bins_scan(b, cs[row + (uint32_t)x0], cs[row + (uint32_t)x1 + 1u], qx, qy, qz, &best2, &bi);
+                    continue;
+                }
+                if (cx - r >= x0) {
+                    const float gxb = bins_gap(qx, lx + (float)(cx - r) * cell, cell, qs);
+                    if (dyz2 + gxb * gxb < best2) {
+                        const uint32_t c = row + (uint32_t)(cx - r);
+                        bins_scan(b, cs[c], cs[c + 1u], qx, qy, qz, &best2, &bi);
+                    }
+                }
+                if (cx + r <= x1) {
+                    const float gxb = bins_gap(qx, lx + (float)(cx + r) * cell, cell, qs);
+                    if (dyz2 + gxb * gxb < best2) {
+                        const uint32_t c = row + (uint32_t)(cx + r);
+                        bins_scan(b, cs[c], cs[c + 1u], qx, qy, qz, &best2, &bi);
+                    }
+                }
+            }
+        }
+        // Lower bound on the distance to any cell of shell r + 1: the nearest of the six slab
+        // faces that still have cells beyond them. None left: every cell has been considered.
+        float lb = BINS_INF;
+        bool more = false;
+        if (cx + r + 1 < nx) { more = true; lb = fm_minf(lb, lx + (float)(cx + r + 1) * cell - qx); }
+        if (cx - r - 1 >= 0) { more = true; lb = fm_minf(lb, qx - (lx + (float)(cx - r) * cell)); }
+        if (cy + r + 1 < ny) { more = true; lb = fm_minf(lb, ly + (float)(cy + r + 1) * cell - qy); }
+        if (cy - r - 1 >= 0) { more = true; lb = fm_minf(lb, qy - (ly + (float)(cy - r) * cell)); }
+        if (cz + r + 1 < nz) { more = true; lb = fm_minf(lb, lz + (float)(cz + r + 1) * cell - qz); }
+        if (cz - r - 1 >= 0) { more = true; lb = fm_minf(lb, qz - (lz + (float)(cz - r) * cell)); }
+        if (!more) break;
+        lb -= qs;
+        if (lb > 0.0f && lb * lb >= best2) break;
+    }
+    if (bi == BINS_NO_HINT) return capped ? r_max : fm_sqrtf(best2);
+    if (hint) *hint = bi;
+    return fm_sqrtf(best2);
+}
+
+float bins_nearest_brute(const bins *b, float qx, float qy, float qz) {
+    CORE_ASSERT(b != 0 && b->n > 0u);
+    float best2 = BINS_INF;
+    for (uint32_t i = 0u; i < b->n; i++) {
+        float d2 = bins_d2(b, i, qx, qy, qz);
+        if (d2 < best2) best2 = d2;
+    }
+    return fm_sqrtf(best2);
+}

@@ -1,0 +1,323 @@
+// Goal: bins_nearest returns exactly the brute-force nearest distance for every kind of point set the
+// scans produce or that breaks grids (random volumes, duplicates, points on cell borders, one point,
+// all coincident, lines, planes, a thin 2.5D 0.5 mm grid) and for queries near and 1 m away; warm
+// starts (good, bad, stale hints) and capped queries equal their definitions; bins_build rejects bad
+// input and keeps every point exactly once.
+// Method: seeded point sets; every query compared bit-for-bit with bins_nearest_brute (same float
+// formula) and, within float rounding, with an independent brute force in double written here.
+#include <stdint.h>  // uint32_t
+#include <stdlib.h>  // qsort
+#include <string.h>  // memcpy
+#include "check.h"   // RUN, CHECK, CHECK_NEAR
+#include "../core/bins.h" // bins_build, bins_nearest, bins_nearest_brute
+
+#define NMAX 40000u
+
+static float px[NMAX], py[NMAX], pz[NMAX];
+static float ox[NMAX], oy[NMAX], oz[NMAX]; // the points as given, before the permutation
+static bins_storage store;
+static bins B;
+static uint64_t rng_state;
+
+static void rng_seed(uint64_t s) { rng_state = s * 0x9E3779B97F4A7C15ull + 1u; }
+static double rng_unit(void) { // [0, 1)
+    rng_state ^= rng_state << 13;
+    rng_state ^= rng_state >> 7;
+    rng_state ^= rng_state << 17;
+    return (double)(rng_state >> 11) * (1.0 / 9007199254740992.0);
+}
+static float rng_range(double lo, double hi) { return (float)(lo + (hi - lo) * rng_unit()); }
+
+// Independent oracle: nearest distance in double over the original (unpermuted) points.
+static double brute_double(uint32_t n, float qx, float qy, float qz) {
+    double best = INFINITY;
+    for (uint32_t i = 0; i < n; i++) {
+        double dx = (double)ox[i] - qx, dy = (double)oy[i] - qy, dz = (double)oz[i] - qz;
+        double d = dx * dx + dy * dy + dz * dz;
+        if (d < best) best = d;
+    }
+    return sqrt(best);
+}
+
+static int build(uint32_t n, float cell) {
+    memcpy(ox, px, n * sizeof(float));
+    memcpy(oy, py, n * sizeof(float));
+    memcpy(oz, pz, n * sizeof(float));
+    return bins_build(&B, px, py, pz, n, store.cell_start, store.cursor, BINS_CELLS_MAX, cell);
+}
+
+// Checks one query cold, with a good, a bad and a stale hint, and capped; returns failures.
+static int check_query(uint32_t n, float qx, float qy, float qz) {
+    int bad = 0;
+    float want = bins_nearest_brute(&B, qx, qy, qz);
+    double want_d = brute_double(n, qx, qy, qz);
+    float got = bins_nearest(&B, qx, qy, qz, INFINITY, NULL);
+    if (got != want || fabs((double)got - want_d) > 2e-6 * want_d + 1e-30) {
+        if (bad++ < 3) printf("  query (%g %g %g): got %.9g, brute %.9g, double %.12g\n", qx, qy, qz, got, want, want_d);
+    }
+    // Cold with an out-hint: the index returned must be a point at that distance.
+    uint32_t h = BINS_NO_HINT;
+    float g2 = bins_nearest(&B, qx, qy, qz, INFINITY, &h);
+    if (g2 != want || h >= n) bad++;
+    else {
+        float dx = B.x[h] - qx, dy = B.y[h] - qy, dz = B.z[h] - qz;
+        if (sqrtf(dx * dx + dy * dy + dz * dz) != want) bad++;
+    }
+    // Good hint (the answer itself), bad hint (a random point), stale hints (out of range).
+    uint32_t good = h, far = (uint32_t)(rng_unit() * n), stale = n + 7u, none = BINS_NO_HINT;
+    if (bins_nearest(&B, qx, qy, qz, INFINITY, &good) != want) bad++;
+    if (bins_nearest(&B, qx, qy, qz, INFINITY, &far) != want) bad++;
+    if (bins_nearest(&B, qx, qy, qz, INFINITY, &stale) != want) bad++;
+    if (bins_nearest(&B, qx, qy, qz, INFINITY, &none) != want) bad++;
+    // Capped at a fraction, at, and beyond the true distance: min(true, r_max), hint untouched when capped.
+    const float caps[4] = {0.0f, want * 0.5f, want, want * 2.0f + 0.1f};
+    for (int k = 0; k < 4; k++) {
+        uint32_t hc = 12345u % n;
+        float r = caps[k];
+        float gc = bins_nearest(&B, qx, qy, qz, r, &hc);
+        float expect = want < r ? want : r;
+        if (gc != expect) {
+            if (bad++ < 3) printf("  capped r=%g: got %.9g want %.9g\n", r, gc, expect);
+        }
+    }
+    return bad;
+}
+
+static int check_queries_around(uint32_t n, uint32_t nq, double lo[3], double hi[3]) {
+    int bad = 0;
+    for (uint32_t k = 0; k < nq; k++)
+        bad += check_query(n, rng_range(lo[0], hi[0]), rng_range(lo[1], hi[1]), rng_range(lo[2], hi[2]));
+    return bad;
+}
+
+static int cmp_xyz(const void *a, const void *b) {
+    const float *p = a, *q = b;
+    for (int k = 0; k < 3; k++)
+        if (p[k] != q[k]) return p[k] < q[k] ? -1 : 1;
+    return 0;
+}
+
+// Every input point is present exactly once after the permutation, and each sits in its cell's box.
+static int check_permutation(uint32_t n) {
+    static float a[NMAX][3], b[NMAX][3];
+    for (uint32_t i = 0; i < n; i++) {
+        a[i][0] = ox[i]; a[i][1] = oy[i]; a[i][2] = oz[i];
+        b[i][0] = B.x[i]; b[i][1] = B.y[i]; b[i][2] = B.z[i];
+    }
+    qsort(a, n, sizeof a[0], cmp_xyz);
+    qsort(b, n, sizeof b[0], cmp_xyz);
+    int bad = memcmp(a, b, n * sizeof a[0]) != 0;
+    uint32_t cells = B.nx * B.ny * B.nz;
+    if (B.cell_start[0] != 0 || B.cell_start[cells] != n) bad++;
+    for (uint32_t c = 0; c < cells && !bad; c++) {
+        uint32_t ix = c % B.nx, iy = (c / B.nx) % B.ny, iz = c / (B.nx * B.ny);
+        if (B.cell_start[c] > B.cell_start[c + 1]) bad++;
+        for (uint32_t i = B.cell_start[c]; i < B.cell_start[c + 1]; i++) {
+            double s = B.slack;
+            double x0 = B.lo[0] + (double)ix * B.cell, y0 = B.lo[1] + (double)iy * B.cell, z0 = B.lo[2] + (double)iz * B.cell;
+            // The last cell along an axis also holds points clamped into it.
+            if (B.x[i] < x0 - s || (ix + 1 < B.nx && B.x[i] > x0 + B.cell + s)) bad++;
+            if (B.y[i] < y0 - s || (iy + 1 < B.ny && B.y[i] > y0 + B.cell + s)) bad++;
+            if (B.z[i] < z0 - s || (iz + 1 < B.nz && B.z[i] > z0 + B.cell + s)) bad++;
+        }
+    }
+    return bad;
+}
+
+static void random_volume(void) {
+    rng_seed(1);
+    const uint32_t n = 5000;
+    for (uint32_t i = 0; i < n; i++) {
+        px[i] = rng_range(-20, 30); py[i] = rng_range(-5, 15); pz[i] = rng_range(0, 25);
+    }
+    CHECK(build(n, 0.0f) == CORE_OK);
+    CHECK(check_permutation(n) == 0);
+    CHECK(B.nx * B.ny * B.nz <= BINS_CELLS_MAX && B.nz > 1);
+    double lo[3] = {-30, -15, -10}, hi[3] = {40, 25, 35};
+    CHECK(check_queries_around(n, 3000, lo, hi) == 0);
+}
+
+static void clustered_volume(void) {
+    // Dense clusters in a mostly empty box: many empty cells between them.
+    rng_seed(2);
+    const uint32_t n = 8000;
+    for (uint32_t i = 0; i < n; i++) {
+        int k = (int)(rng_unit() * 4);
+        px[i] = rng_range(k * 30, k * 30 + 1); py[i] = rng_range(-0.5, 0.5) + (float)(k * 7); pz[i] = rng_range(0, 2);
+    }
+    CHECK(build(n, 0.0f) == CORE_OK);
+    CHECK(check_permutation(n) == 0);
+    double lo[3] = {-10, -10, -10}, hi[3] = {110, 35, 12};
+    CHECK(check_queries_around(n, 2000, lo, hi) == 0);
+}
+
+static void grid_with_duplicates(void) {
+    rng_seed(3);
+    uint32_t n = 0;
+    for (int i = 0; i < 12; i++)
+        for (int j = 0; j < 10; j++)
+            for (int k = 0; k < 8; k++)
+                for (int rep = 0; rep < 3; rep++) {
+                    px[n] = (float)i; py[n] = (float)j; pz[n] = (float)k;
+                    n++;
+                }
+    CHECK(build(n, 0.0f) == CORE_OK);
+    CHECK(check_permutation(n) == 0);
+    int bad = 0;
+    for (int i = -1; i <= 12; i++) // on the points, and half-way between (equidistant ties)
+        for (int j = -1; j <= 10; j++) {
+            bad += check_query(n, (float)i, (float)j, 3.0f);
+            bad += check_query(n, (float)i + 0.5f, (float)j + 0.5f, 3.5f);
+        }
+    CHECK(bins_nearest(&B, 4.0f, 5.0f, 6.0f, INFINITY, NULL) == 0.0f);
+    double lo[3] = {-3, -3, -3}, hi[3] = {14, 12, 10};
+    bad += check_queries_around(n, 1000, lo, hi);
+    CHECK(bad == 0);
+}
+
+static void points_on_cell_borders(void) {
+    // Cell size forced to 1 mm and every point on an integer coordinate: each lies on a border.
+    rng_seed(4);
+    const uint32_t n = 3000;
+    for (uint32_t i = 0; i < n; i++) {
+        px[i] = (float)(int)rng_range(0, 20); py[i] = (float)(int)rng_range(0, 20); pz[i] = (float)(int)rng_range(0, 6);
+    }
+    CHECK(build(n, 1.0f) == CORE_OK);
+    CHECK(B.cell == 1.0f);
+    CHECK(check_permutation(n) == 0);
+    int bad = 0;
+    for (int i = 0; i < 400; i++) // queries on borders too
+        bad += check_query(n, (float)(int)rng_range(-2, 22), (float)(int)rng_range(-2, 22) + 0.5f, (float)(int)rng_range(-1, 7));
+    double lo[3] = {-2, -2, -2}, hi[3] = {22, 22, 8};
+    bad += check_queries_around(n, 1000, lo, hi);
+    CHECK(bad == 0);
+}
+
+static void single_point(void) {
+    rng_seed(5);
+    px[0] = 3.25f; py[0] = -1.5f; pz[0] = 7.0f;
+    CHECK(build(1, 0.0f) == CORE_OK);
+    CHECK(B.nx == 1 && B.ny == 1 && B.nz == 1);
+    CHECK(bins_nearest(&B, 3.25f, -1.5f, 7.0f, INFINITY, NULL) == 0.0f);
+    CHECK_NEAR(bins_nearest(&B, 6.25f, 2.5f, 7.0f, INFINITY, NULL), 5.0, 1e-6);
+    double lo[3] = {-1000, -1000, -1000}, hi[3] = {1000, 1000, 1000};
+    CHECK(check_queries_around(1, 500, lo, hi) == 0);
+}
+
+static void all_coincident(void) {
+    rng_seed(6);
+    const uint32_t n = 500;
+    for (uint32_t i = 0; i < n; i++) { px[i] = 1.0f; py[i] = 2.0f; pz[i] = 3.0f; }
+    CHECK(build(n, 0.0f) == CORE_OK);
+    CHECK(B.nx * B.ny * B.nz == 1);
+    CHECK(check_permutation(n) == 0);
+    double lo[3] = {-10, -10, -10}, hi[3] = {10, 10, 10};
+    CHECK(check_queries_around(n, 500, lo, hi) == 0);
+}
+
+static void line_and_plane(void) {
+    rng_seed(7);
+    const uint32_t n = 4000;
+    for (uint32_t i = 0; i < n; i++) { // a line along x, then the same count on the plane z = 2
+        float t = rng_range(0, 100);
+        px[i] = t; py[i] = 0.5f * t; pz[i] = -1.0f;
+    }
+    CHECK(build(n, 0.0f) == CORE_OK);
+    CHECK(check_permutation(n) == 0);
+    double lo[3] = {-10, -10, -10}, hi[3] = {110, 60, 10};
+    CHECK(check_queries_around(n, 1500, lo, hi) == 0);
+    for (uint32_t i = 0; i < n; i++) { px[i] = rng_range(0, 50); py[i] = rng_range(0, 50); pz[i] = 2.0f; }
+    CHECK(build(n, 0.0f) == CORE_OK);
+    CHECK(B.nz == 1);
+    CHECK(check_permutation(n) == 0);
+    CHECK(check_queries_around(n, 1500, lo, hi) == 0);
+}
+
+static void thin_grid_2p5d(void) {
+    // A 0.5 mm grid over 60 x 40 mm whose surface varies only 3 mm in z (a machined part seen from above).
+    rng_seed(8);
+    uint32_t n = 0;
+    for (int i = 0; i <= 120; i++)
+        for (int j = 0; j <= 80; j++) {
+            float x = 0.5f * (float)i, y = 0.5f * (float)j;
+            px[n] = x; py[n] = y;
+            pz[n] = 1.5f + 1.5f * (float)sin(x * 0.2) * (float)cos(y * 0.15) + rng_range(-0.01, 0.01);
+            n++;
+        }
+    CHECK(build(n, 0.0f) == CORE_OK);
+    CHECK(check_permutation(n) == 0);
+    // Cells are sized for the area (~3 points per column of cells), not the thin volume.
+    double cell_area = sqrt(60.0 * 40.0 * BINS_POINTS_PER_CELL / n);
+    CHECK_NEAR(B.cell, cell_area, 0.15 * cell_area);
+    CHECK(B.nz <= 6);
+    double lo[3] = {-2, -2, -1}, hi[3] = {62, 42, 4};
+    CHECK(check_queries_around(n, 4000, lo, hi) == 0);
+}
+
+static void queries_one_metre_away(void) {
+    rng_seed(9);
+    const uint32_t n = 6000;
+    for (uint32_t i = 0; i < n; i++) { px[i] = rng_range(-30, 30); py[i] = rng_range(-20, 20); pz[i] = rng_range(-1, 1); }
+    CHECK(build(n, 0.0f) == CORE_OK);
+    int bad = 0;
+    const float far[6][3] = {{1000, 0, 0}, {-1000, 3, 0}, {0, 1000, 0}, {5, -1000, 0}, {0, 0, 1000}, {-700, 700, -700}};
+    for (int k = 0; k < 6; k++) bad += check_query(n, far[k][0], far[k][1], far[k][2]);
+    double lo[3] = {-1000, -1000, -1000}, hi[3] = {1000, 1000, 1000};
+    bad += check_queries_around(n, 300, lo, hi);
+    CHECK(bad == 0);
+}
+
+static void few_cells_allowed(void) {
+    // cells_max far below what the density wants: the cell grows and queries stay exact.
+    rng_seed(10);
+    const uint32_t n = 3000;
+    for (uint32_t i = 0; i < n; i++) { px[i] = rng_range(0, 40); py[i] = rng_range(0, 40); pz[i] = rng_range(0, 40); }
+    memcpy(ox, px, n * 4); memcpy(oy, py, n * 4); memcpy(oz, pz, n * 4);
+    CHECK(bins_build(&B, px, py, pz, n, store.cell_start, store.cursor, 7, 0.0f) == CORE_OK);
+    CHECK(B.nx * B.ny * B.nz <= 7);
+    CHECK(check_permutation(n) == 0);
+    double lo[3] = {-5, -5, -5}, hi[3] = {45, 45, 45};
+    CHECK(check_queries_around(n, 500, lo, hi) == 0);
+}
+
+static void build_errors(void) {
+    for (int i = 0; i < 10; i++) { px[i] = (float)i; py[i] = 0; pz[i] = 0; }
+    CHECK(bins_build(&B, px, py, pz, 0, store.cell_start, store.cursor, BINS_CELLS_MAX, 0) == CORE_ERR_EMPTY);
+    CHECK(bins_build(NULL, px, py, pz, 10, store.cell_start, store.cursor, BINS_CELLS_MAX, 0) == CORE_ERR_ARG);
+    CHECK(bins_build(&B, NULL, py, pz, 10, store.cell_start, store.cursor, BINS_CELLS_MAX, 0) == CORE_ERR_ARG);
+    CHECK(bins_build(&B, px, py, pz, 10, NULL, store.cursor, BINS_CELLS_MAX, 0) == CORE_ERR_ARG);
+    CHECK(bins_build(&B, px, py, pz, 10, store.cell_start, NULL, BINS_CELLS_MAX, 0) == CORE_ERR_ARG);
+    CHECK(bins_build(&B, px, py, pz, 10, store.cell_start, store.cursor, 0, 0) == CORE_ERR_ARG);
+    CHECK(bins_build(&B, px, py, pz, 10, store.cell_start, store.cursor, BINS_CELLS_MAX, -1.0f) == CORE_ERR_ARG);
+    CHECK(bins_build(&B, px, py, pz, 10, store.cell_start, store.cursor, BINS_CELLS_MAX, NAN) == CORE_ERR_ARG);
+    // A NaN (or infinity) anywhere is refused before anything is permuted.
+    for (int i = 0; i < 10; i++) px[i] = (float)(9 - i);
+    py[7] = NAN;
+    CHECK(bins_build(&B, px, py, pz, 10, store.cell_start, store.cursor, BINS_CELLS_MAX, 0) == CORE_ERR_NAN);
+    int moved = 0;
+    for (int i = 0; i < 10; i++) moved += px[i] != (float)(9 - i);
+    CHECK(moved == 0);
+    py[7] = 0;
+    pz[3] = INFINITY;
+    CHECK(bins_build(&B, px, py, pz, 10, store.cell_start, store.cursor, BINS_CELLS_MAX, 0) == CORE_ERR_NAN);
+    pz[3] = 0;
+    CHECK(bins_build(&B, px, py, pz, 10, store.cell_start, store.cursor, BINS_CELLS_MAX, 0) == CORE_OK);
+    // A non-finite query has no distance.
+    CHECK(isnan(bins_nearest(&B, NAN, 0, 0, INFINITY, NULL)));
+    CHECK(isnan(bins_nearest(&B, 0, INFINITY, 0, INFINITY, NULL)));
+}
+
+int main(void) {
+    RUN(random_volume);
+    RUN(clustered_volume);
+    RUN(grid_with_duplicates);
+    RUN(points_on_cell_borders);
+    RUN(single_point);
+    RUN(all_coincident);
+    RUN(line_and_plane);
+    RUN(thin_grid_2p5d);
+    RUN(queries_one_metre_away);
+    RUN(few_cells_allowed);
+    RUN(build_errors);
+    CHECK_EXIT();
+}
