@@ -13,6 +13,14 @@
 #include "config.h" // TEMPLATE_POINTS_MAX, RIDGE_PROFILE_SAMPLES_MAX
 #include "err.h"    // core_err
 
+// The profile's bump reaches z = 0 (with zero slope and curvature) at |y| = 1.031 w, and its
+// outermost bump control point sits at 1.078 w; a must leave flat base on both sides of that, so
+// a >= RIDGE_A_OVER_W_MIN * w (flat wings at least 0.22 w wide), else CORE_ERR_ARG.
+#define RIDGE_A_OVER_W_MIN 2.5f
+// The trajectory tangent may not come closer to the local z axis than this (|T.z| above it):
+// the rows' frames take "up" from z.
+#define RIDGE_TANGENT_Z_MAX 0.99f
+
 // How the scan points were recorded, and so which surface the template must be (tip compensation).
 typedef enum ridge_probe {
     RIDGE_PROBE_SURFACE = 0,  // points lie on the part surface: the profile itself
@@ -24,7 +32,7 @@ typedef struct ridge_shape {
     float h;        // profile height parameter (mm); negative makes a groove
     float w;        // profile width parameter (mm), > 0; chosen so that the measured FWHM equals w for
                     // the undilated B-spline profile
-    float a;        // total width across (mm), > w
+    float a;        // total width across (mm), >= RIDGE_A_OVER_W_MIN * w
     float c1[3];    // trajectory points in the local frame; c2 is the middle (usually the origin)
     float c2[3];
     float c3[3];
@@ -42,21 +50,60 @@ typedef struct ridge_template {
     float z[TEMPLATE_POINTS_MAX];
     float weight[TEMPLATE_POINTS_MAX];   // area each point stands for (mm^2); they sum to `area`
     float area;
+    float prof_len;                      // arclength of the swept profile polyline (mm)
+    float traj_len;                      // arclength of the trajectory (mm)
+    uint32_t rows;                       // sample rows along the trajectory (nu*rows ~ m)
     uint32_t prof_n;                     // dense polyline of the swept (possibly dilated) profile
     float prof_y[RIDGE_PROFILE_SAMPLES_MAX];
     float prof_z[RIDGE_PROFILE_SAMPLES_MAX];
 } ridge_template;
 
-// Samples T(shape) into m points by area (about uniform area per point, weights exact).
+// Samples T(shape) into exactly m points by area: `rows` rows at equal trajectory arclength, each
+// of n_k points (n_k differs by at most one between rows) at equal profile arclength; a row's
+// trajectory extent is proportional to n_k, so every cell covers the same parameter area and, for
+// a straight ridge, the same surface area (area / m). weight[i] = |S_u x S_v| du dv at the point.
+// Deterministic; never resamples on a pose change (that is geom_apply's job).
 // @retval CORE_OK
-// @retval CORE_ERR_ARG       NULL, m == 0, w <= 0, a <= w, tip_r < 0, coincident trajectory points
+// @retval CORE_ERR_ARG       NULL, m == 0, w <= 0, a < RIDGE_A_OVER_W_MIN * w, tip_r < 0, probe not
+//                            one of ridge_probe, coincident trajectory points, a trajectory that
+//                            nearly stops (cusp) or turns within RIDGE_TANGENT_Z_MAX of local z
 // @retval CORE_ERR_NAN       a parameter is not finite
 // @retval CORE_ERR_CAPACITY  m > TEMPLATE_POINTS_MAX
+// On an error *t is left unspecified (partly overwritten): resample before using it.
 core_err ridge_sample(const ridge_shape *s, uint32_t m, ridge_template *t);
 
 // Measures, on the template's surface profile (before any tip dilation), the crest height above the
 // base (signed: negative for a groove) and the full width at half that height, as the contract defines.
 // @retval CORE_OK / CORE_ERR_ARG / CORE_ERR_DEGENERATE (flat profile: h == 0, w undefined)
+// h and w must be finite with w > 0 (a is not needed: the bump does not depend on it).
 core_err ridge_measure(const ridge_shape *s, float *h_out, float *w_out);
+
+// The same measure on any RIDGE_PROFILE_CPS control points (y must not decrease): the base is the
+// mean z of the two end points, the crest the extreme of the curve (by refinement, not a sample),
+// the half-height crossings found by bisection on the curve on either side of the crest.
+// @retval CORE_OK / CORE_ERR_ARG (NULL) / CORE_ERR_NAN / CORE_ERR_DEGENERATE (flat, or the curve
+//         does not come back down to half height on both sides)
+core_err ridge_measure_controls(const float cy[RIDGE_PROFILE_CPS], const float cz[RIDGE_PROFILE_CPS],
+                                float *h_out, float *w_out);
+
+// The profile's control points (clamped uniform cubic B-spline, knots at 0,0,0,0,1,..,7,8,8,8,8):
+// y = -a/2, then +-w times fixed multiples (calibrated once so the FWHM is w), 0 at the centre;
+// z = 0 except the three central points, whose values make the crest exactly h (the curve at the
+// middle knot is (z4 + 4 z5 + z6) / 6). The curve is C2, symmetric, and is exactly z = 0 for
+// |y| >= 1.031 w. No checks: ridge_sample validates.
+void ridge_profile_controls(float h, float w, float a, float cy[RIDGE_PROFILE_CPS],
+                            float cz[RIDGE_PROFILE_CPS]);
+
+// Upper envelope of a ball of radius r rolled over a profile polyline (y non-decreasing; beyond its
+// ends the base continues flat): z_env(y) = max over the polyline (every point of every segment, not
+// only vertices) within |y - yp| <= r of zp + sqrt(r^2 - (y - yp)^2), the ball-centre locus.
+// Evaluated at the y of each vertex's offset point (vertex + r * normal), so flanks stay dense;
+// offset points that fold back (concave parts tighter than the ball) are dropped. The first and last
+// output vertices are at py[0] and py[n-1]. minus_r != 0 subtracts r (the vertical probe).
+// @retval CORE_OK
+// @retval CORE_ERR_ARG       NULL, n < 2, r < 0, y decreasing somewhere, out_max < n
+// @retval CORE_ERR_NAN       a coordinate or r is not finite
+core_err ridge_profile_dilate(const float *py, const float *pz, uint32_t n, float r, int minus_r,
+                              float *oy, float *oz, uint32_t out_max, uint32_t *n_out);
 
 #endif
