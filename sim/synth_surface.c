@@ -1,0 +1,237 @@
+// The part's analytic top surface (base plus ridge profiles, see synth.h), its pose in the scanner
+// frame, and rays against it: the geometry every scanner model samples.
+#include <math.h>   // cos, sin, sqrt, fabs, ceil
+#include <stdio.h>  // snprintf
+#include <string.h> // memset
+#include "synth_model.h" // synth_model
+
+#define PI 3.14159265358979323846
+#define BISECT_STEPS 48 // brackets of a few mm down to well under 1e-12 mm
+
+static void rot_mul(double a[3][3], double b[3][3], double out[3][3]) {
+    for (int i = 0; i < 3; i++)
+        for (int j = 0; j < 3; j++) out[i][j] = a[i][0] * b[0][j] + a[i][1] * b[1][j] + a[i][2] * b[2][j];
+}
+
+static void rot_axis(const double ax[3], double ang, double r[3][3]) {
+    double c = cos(ang), s = sin(ang), k = 1.0 - c, x = ax[0], y = ax[1], z = ax[2];
+    r[0][0] = c + x * x * k;     r[0][1] = x * y * k - z * s; r[0][2] = x * z * k + y * s;
+    r[1][0] = y * x * k + z * s; r[1][1] = c + y * y * k;     r[1][2] = y * z * k - x * s;
+    r[2][0] = z * x * k - y * s; r[2][1] = z * y * k + x * s; r[2][2] = c + z * z * k;
+}
+
+int synth_model_init(synth_model *m, const synth_spec *s, char *err, size_t err_size) {
+    memset(m, 0, sizeof *m);
+    m->spec = s;
+    double rx[3][3], ry[3][3], rz[3][3], tl[3][3], tmp[3][3], tmp2[3][3];
+    const double ex[3] = {1, 0, 0}, ey[3] = {0, 1, 0}, ez[3] = {0, 0, 1};
+    rot_axis(ex, s->rot_deg[0] * PI / 180.0, rx);
+    rot_axis(ey, s->rot_deg[1] * PI / 180.0, ry);
+    rot_axis(ez, s->rot_deg[2] * PI / 180.0, rz);
+    double taz = s->tilt_azimuth_deg * PI / 180.0;
+    double tax[3] = {cos(taz), sin(taz), 0.0};
+    rot_axis(tax, s->tilt_deg * PI / 180.0, tl);
+    rot_mul(ry, rx, tmp);
+    rot_mul(rz, tmp, tmp2);
+    rot_mul(tmp2, tl, m->R);
+    for (int i = 0; i < 3; i++) m->t[i] = s->trans[i];
+    m->upright = m->R[2][0] == 0.0 && m->R[2][1] == 0.0 && m->R[0][2] == 0.0 && m->R[1][2] == 0.0;
+    if (m->R[2][2] < 0.2) {
+        snprintf(err, err_size, "synth: pose: the part's top faces %.0f deg away from the scanner's z axis "
+                 "(at most 78 deg: the scanners look from above)", acos(m->R[2][2]) * 180.0 / PI);
+        return -1;
+    }
+    double a = s->angle_deg * PI / 180.0;
+    m->du = cos(a);
+    m->dv = sin(a);
+    m->nu = -m->dv;
+    m->nv = m->du;
+    m->hl = 0.5 * s->part_len;
+    m->hw = 0.5 * s->part_wid;
+    m->ridges = s->ridges;
+    m->main = s->ridges ? (s->ridges - 1) / 2 : 0;
+    double minw = s->part_len + s->part_wid;
+    double hpos = 0.0, hneg = 0.0;
+    for (unsigned k = 0; k < s->ridges; k++) {
+        int side = k != m->main;
+        double h = side && s->side_h != 0.0 ? s->side_h : s->h;
+        double w = side && s->side_w != 0.0 ? s->side_w : s->w;
+        if (s->profile == SYNTH_PROFILE_BEAD && w <= 0.0) w = sqrt(3.0) * fabs(h);
+        m->rh[k] = h;
+        m->rw[k] = w;
+        m->roff[k] = s->ridge_offset + ((double)k - (double)m->main) * s->spacing;
+        m->rsup[k] = synth_profile_support(s->profile, h, w, s->flank_deg, s->fillet_r);
+        double wmin = s->profile == SYNTH_PROFILE_BEAD ? w / sqrt(3.0) : w;
+        if (wmin < minw) minw = wmin;
+        if (h > hpos) hpos = h;
+        if (h < hneg) hneg = h;
+    }
+    for (unsigned k = 0; k + 1 < s->ridges; k++)
+        if (m->rsup[k] + m->rsup[k + 1] > s->spacing) {
+            snprintf(err, err_size, "synth: spacing: %.3g mm makes neighbouring ridges overlap (need >= %.3g)",
+                     s->spacing, m->rsup[k] + m->rsup[k + 1]);
+            return -1;
+        }
+    m->feature = minw / 24.0;
+    double bmin = 0.0, bmax = 0.0;
+    if (s->base == SYNTH_BASE_CURVED) {
+        double rho2 = m->hl * m->hl + m->hw * m->hw, r = fabs(s->base_radius);
+        double drop = r - sqrt(r * r - rho2);
+        if (s->base_radius > 0.0) bmin = -drop;
+        else bmax = drop;
+    }
+    // the top is the upper envelope: ridges rise from the base, grooves sink into it
+    m->fmin = bmin + hneg;
+    m->fmax = bmax + hpos;
+    m->cu = m->roff[m->main] * m->nu + s->crop_along * m->du + s->crop_across * m->nu;
+    m->cv = m->roff[m->main] * m->nv + s->crop_along * m->dv + s->crop_across * m->nv;
+    return 0;
+}
+
+double synth_model_base(const synth_model *m, double u, double v) {
+    const synth_spec *s = m->spec;
+    if (s->base != SYNTH_BASE_CURVED) return 0.0;
+    double r = fabs(s->base_radius), q = sqrt(r * r - u * u - v * v);
+    return s->base_radius > 0.0 ? q - r : r - q;
+}
+
+void synth_model_base_normal(const synth_model *m, double u, double v, double n[3]) {
+    const synth_spec *s = m->spec;
+    n[0] = 0.0;
+    n[1] = 0.0;
+    n[2] = 1.0;
+    if (s->base != SYNTH_BASE_CURVED) return;
+    double r = fabs(s->base_radius), q = sqrt(r * r - u * u - v * v);
+    double sg = s->base_radius > 0.0 ? 1.0 : -1.0; // dome: gradient -u/q; dish: +u/q
+    double gu = -sg * u / q, gv = -sg * v / q, len = sqrt(gu * gu + gv * gv + 1.0);
+    n[0] = -gu / len;
+    n[1] = -gv / len;
+    n[2] = 1.0 / len;
+}
+
+double synth_model_height(const synth_model *m, double u, double v) {
+    const synth_spec *s = m->spec;
+    double z = synth_model_base(m, u, v);
+    double across = u * m->nu + v * m->nv;
+    for (unsigned k = 0; k < m->ridges; k++) {
+        double d = across - m->roff[k];
+        if (fabs(d) < m->rsup[k]) z += synth_profile_eval(s->profile, m->rh[k], m->rw[k], s->flank_deg, s->fillet_r, d);
+    }
+    return z;
+}
+
+int synth_model_inside(const synth_model *m, double u, double v) {
+    return fabs(u) <= m->hl && fabs(v) <= m->hw;
+}
+
+int synth_model_in_crop(const synth_model *m, double u, double v) {
+    const synth_spec *s = m->spec;
+    if (s->crop == SYNTH_CROP_NONE) return 1;
+    double du = u - m->cu, dv = v - m->cv;
+    double al = du * m->du + dv * m->dv, ac = du * m->nu + dv * m->nv;
+    if (s->crop == SYNTH_CROP_BOX) return fabs(al) <= s->crop_half_along && fabs(ac) <= s->crop_half_across;
+    double qa = al / s->crop_half_along, qc = ac / s->crop_half_across;
+    return qa * qa + qc * qc <= 1.0;
+}
+
+void synth_dir_to_world(const synth_model *m, const double p[3], double w[3]) {
+    for (int i = 0; i < 3; i++) w[i] = m->R[i][0] * p[0] + m->R[i][1] * p[1] + m->R[i][2] * p[2];
+}
+
+void synth_to_world(const synth_model *m, const double p[3], double w[3]) {
+    synth_dir_to_world(m, p, w);
+    for (int i = 0; i < 3; i++) w[i] += m->t[i];
+}
+
+void synth_to_part(const synth_model *m, const double w[3], double p[3]) {
+    double d[3] = {w[0] - m->t[0], w[1] - m->t[1], w[2] - m->t[2]};
+    for (int i = 0; i < 3; i++) p[i] = m->R[0][i] * d[0] + m->R[1][i] * d[1] + m->R[2][i] * d[2];
+}
+
+// Clips the parameter interval [*lo, *hi] of o + s d to a <= coordinate <= b. Returns 0 when empty.
+static int clip_slab(double o, double d, double a, double b, double *lo, double *hi) {
+    if (d == 0.0) return o >= a && o <= b;
+    double s1 = (a - o) / d, s2 = (b - o) / d;
+    if (s1 > s2) {
+        double t = s1;
+        s1 = s2;
+        s2 = t;
+    }
+    if (s1 > *lo) *lo = s1;
+    if (s2 < *hi) *hi = s2;
+    return *lo <= *hi;
+}
+
+// Height of the ray above the surface at parameter s (part frame); +1 far above when outside the top.
+static double ray_gap(const synth_model *m, const double o[3], const double d[3], double s, int *inside) {
+    double u = o[0] + s * d[0], v = o[1] + s * d[1];
+    *inside = synth_model_inside(m, u, v);
+    if (!*inside) return 1.0;
+    return o[2] + s * d[2] - synth_model_height(m, u, v);
+}
+
+int synth_ray_hit(const synth_model *m, const double ow[3], const double dw[3], double s_lo, double s_hi,
+                  double *s_hit) {
+    double o[3], d[3];
+    synth_to_part(m, ow, o);
+    for (int i = 0; i < 3; i++) d[i] = m->R[0][i] * dw[0] + m->R[1][i] * dw[1] + m->R[2][i] * dw[2];
+    double lo = s_lo, hi = s_hi, margin = 1e-6 + 1e-9 * (fabs(m->fmax) + fabs(m->fmin));
+    if (!clip_slab(o[2], d[2], m->fmin - margin, m->fmax + margin, &lo, &hi)) return 0;
+    double lo2 = lo, hi2 = hi;
+    if (!clip_slab(o[0], d[0], -m->hl, m->hl, &lo2, &hi2)) return 0;
+    if (!clip_slab(o[1], d[1], -m->hw, m->hw, &lo2, &hi2)) return 0;
+    double horiz = sqrt(d[0] * d[0] + d[1] * d[1]);
+    double step = hi2 - lo2;
+    if (horiz * step > m->feature) step = m->feature / horiz;
+    int inside;
+    double sp = lo2, gp = ray_gap(m, o, d, sp, &inside);
+    if (gp <= 0.0) {
+        // starts below the top: through a side wall when it just entered the rectangle, else a
+        // ray leaving from (or just under) the surface that is blocked at once
+        if (lo2 > lo && lo2 > s_lo) return -1;
+        *s_hit = sp;
+        return 1;
+    }
+    long n = (long)ceil((hi2 - lo2) / step - 1e-9);
+    if (n < 1) n = 1;
+    for (long i = 1; i <= n; i++) {
+        double sc = i == n ? hi2 : lo2 + (double)i * step;
+        double gc = ray_gap(m, o, d, sc, &inside);
+        if (gc <= 0.0) {
+            double a = sp, b = sc;
+            for (int k = 0; k < BISECT_STEPS; k++) {
+                double mid = 0.5 * (a + b);
+                if (ray_gap(m, o, d, mid, &inside) > 0.0) a = mid;
+                else b = mid;
+            }
+            *s_hit = 0.5 * (a + b);
+            return 1;
+        }
+        sp = sc;
+    }
+    return 0;
+}
+
+int synth_vertical_hit(const synth_model *m, double x, double y, double *z, double *u, double *v) {
+    if (m->upright) {
+        // n is world z: the top is a height field in x, y directly
+        double w[3] = {x, y, m->t[2]}, p[3];
+        synth_to_part(m, w, p);
+        if (!synth_model_inside(m, p[0], p[1])) return 0;
+        *z = m->t[2] + m->R[2][2] * synth_model_height(m, p[0], p[1]);
+        if (u) *u = p[0];
+        if (v) *v = p[1];
+        return 1;
+    }
+    double top = m->t[2] + (fabs(m->fmax) + fabs(m->fmin) + m->hl + m->hw) * 2.0 + 1.0;
+    double o[3] = {x, y, top}, d[3] = {0.0, 0.0, -1.0}, s;
+    if (synth_ray_hit(m, o, d, 0.0, 2.0 * (top - m->t[2]) + 1.0, &s) != 1) return 0;
+    *z = top - s;
+    if (u || v) {
+        double w[3] = {x, y, *z}, p[3];
+        synth_to_part(m, w, p);
+        if (u) *u = p[0];
+        if (v) *v = p[1];
+    }
+    return 1;
+}
