@@ -201,6 +201,12 @@ static scan_src *src_new(const char *name, scan_read_info *info) {
 
 int scan_read(const char *path, const scan_read_opts *opts, scan_sink sink, void *ctx, scan_read_info *info) {
     struct stat st;
+    if (!info) return -1;
+    if (!path) {
+        memset(info, 0, sizeof *info);
+        snprintf(info->error, sizeof info->error, "(no file): no path given");
+        return -1;
+    }
     scan_src *s = src_new(path, info);
     if (!s) return -1;
     s->fd = open(path, O_RDONLY | O_CLOEXEC | O_NONBLOCK);
@@ -229,6 +235,8 @@ int scan_read(const char *path, const scan_read_opts *opts, scan_sink sink, void
 
 int scan_read_mem(const char *name, const unsigned char *data, size_t size, const scan_read_opts *opts,
                   scan_sink sink, void *ctx, scan_read_info *info) {
+    if (!info) return -1;
+    if (!name) name = "(memory)";
     scan_src *s = src_new(name, info);
     if (!s) return -1;
     s->mem = data;

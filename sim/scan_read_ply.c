@@ -244,6 +244,7 @@ static int body_ascii(scan_ctx *c, const ply_header *h) {
     for (unsigned ei = 0; ei < h->n_elems; ei++) {
         const ply_elem *el = &h->elems[ei];
         int is_vertex = !strcmp(el->name, "vertex");
+        if (el->n_props == 0) continue; // nothing to read, however many instances it declares
         for (uint64_t i = 0; i < el->count; i++) {
             double v[3] = {0, 0, 0};
             for (unsigned p = 0; p < el->n_props; p++) {

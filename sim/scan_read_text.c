@@ -36,10 +36,19 @@ static int parse_field(scan_ctx *c, const char *field, const char *what, double 
     return 0;
 }
 
+// Separator between x, y and z: fixed by the first data line (a comma or semicolon if it has one,
+// else blanks) so that a decimal-comma file ("1,5 2,5 3,5") is an error, not wrong numbers.
+static char xyz_separator(const char *line) {
+    if (strchr(line, ',')) return ',';
+    if (strchr(line, ';')) return ';';
+    return ' ';
+}
+
 int scan_read_xyz(scan_ctx *c) {
     static const char *const axis[3] = {"x", "y", "z"};
     size_t len;
     int r;
+    char sep = 0;
     snprintf(c->info->format, sizeof c->info->format, "xyz");
     while ((r = scan_src_line(c, &len)) == 1) {
         char *p = c->src->text;
@@ -49,8 +58,19 @@ int scan_read_xyz(scan_ctx *c) {
         if (hash) *hash = '\0';
         while (*p == ' ' || *p == '\t') p++;
         if (*p == '\0') continue;
+        if (!sep) sep = xyz_separator(p);
         for (int k = 0; k < 3; k++) {
-            while (is_sep(*p)) p++;
+            if (k > 0) { // between two values: blanks, or blanks around exactly one sep
+                const char *start = p;
+                while (*p == ' ' || *p == '\t') p++;
+                if (sep != ' ' && *p == sep) {
+                    p++;
+                    while (*p == ' ' || *p == '\t') p++;
+                } else if (*p != '\0' && (sep != ' ' || p == start)) {
+                    return scan_fail_line(c, c->src->line, "expected '%c' between values, found '%c' (mixed separators or decimal commas?)",
+                                          sep, *p);
+                }
+            }
             if (*p == '\0')
                 return scan_fail_line(c, c->src->line, "expected 3 numbers (x y z), found %d", k);
             const char *q = p;

@@ -225,9 +225,22 @@ static void text_variants(void) {
     scan_read_opts o = {.scale = 1.0};
     scan_read_info info;
     collect c = collect_new(8);
-    put_text("v.xyz", "# header\r\n\r\n1 2 3 99 98\r\n  4,5,6\n7;8;9 # trailing\n\t-1e2\t.5\t+2\n");
+    put_text("v.xyz", "# header\r\n\r\n1 2 3 99 98\r\n  4  5\t6\n7 8 9 # trailing\n\t-1e2\t.5\t+2\n");
     CHECK(scan_read(path_of("v.xyz"), &o, sink_collect, &c, &info) == 0);
     CHECK(c.n == 4 && c.x[1] == 4 && c.z[2] == 9 && c.x[3] == -100 && c.y[3] == 0.5 && c.z[3] == 2);
+    c.n = 0;
+    put_text("v2.xyz", "1, 2 ,3,4\n5,6,7\n");
+    CHECK(scan_read(path_of("v2.xyz"), &o, sink_collect, &c, &info) == 0);
+    CHECK(c.n == 2 && c.y[0] == 2 && c.z[0] == 3 && c.x[1] == 5);
+    c.n = 0;
+    put_text("v3.xyz", "1;2;3\n5; 6 ;7\n");
+    CHECK(scan_read(path_of("v3.xyz"), &o, sink_collect, &c, &info) == 0);
+    CHECK(c.n == 2 && c.z[1] == 7);
+    c.n = 0;
+    put_text("v4.ply", "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\nproperty float z\n"
+                       "element nothing 18446744073709551615\nend_header\n1 2 3\n");
+    CHECK(scan_read(path_of("v4.ply"), &o, sink_collect, &c, &info) == 0); // an empty element, however many, ends at once
+    CHECK(c.n == 1);
     c.n = 0;
     put_text("v.csv", "//X;\"y [mm]\";Z;\"a \"\"quoted\"\" name\"\n1;2;3;x\n\n4;5;6;\"q;r\"\n");
     CHECK(scan_read(path_of("v.csv"), &o, sink_collect, &c, &info) == 0);
@@ -314,7 +327,10 @@ static void errors_text(void) {
     CHECK(expect_error("short.xyz", SCAN_FMT_AUTO, "line 1", "expected 3 numbers"));
     put_text("glued.xyz", "1 2 3abc\n");
     CHECK(expect_error("glued.xyz", SCAN_FMT_AUTO, "line 1", "z is not a number: '3abc'"));
-    put_text("bin.xyz", "1 2 3\n1 2\0 3\n");
+    put_text("dec.xyz", "1,5 2,5 3,5\n");
+    CHECK(expect_error("dec.xyz", SCAN_FMT_AUTO, "line 1", "expected ',' between values, found '2' (mixed separators or decimal commas?)"));
+    put_text("mixed.xyz", "1 2 3\n4,5,6\n");
+    CHECK(expect_error("mixed.xyz", SCAN_FMT_AUTO, "line 2", "expected ' ' between values, found ','"));
     put_file("bin.xyz", "1 2 3\n1 2\0 3\n", 12);
     CHECK(expect_error("bin.xyz", SCAN_FMT_AUTO, "line 2", "NUL byte"));
     // a 10 MB line after two good ones
