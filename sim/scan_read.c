@@ -180,22 +180,27 @@ static int read_src(scan_src *s, const scan_read_opts *opts, scan_sink sink, voi
     return scan_fail(&c, "unknown format");
 }
 
-static scan_src *src_new(const char *name, scan_read_info *info) {
-    scan_src *s = malloc(sizeof *s);
+static void src_free(scan_src *s) {
+    if (!s) return;
+    free(s->chunk);
+    free(s->text);
+    free(s);
+}
+
+// A source with its line buffer, and its read chunk when it reads a file (for_file).
+static scan_src *src_new(const char *name, int for_file, scan_read_info *info) {
+    scan_src *s = calloc(1, sizeof *s);
     memset(info, 0, sizeof *info);
-    if (!s) {
-        snprintf(info->error, sizeof info->error, "%s: out of memory for the read buffer", name);
+    if (s) s->text = malloc(SCAN_LINE_MAX + 2);
+    if (s && for_file) s->chunk = malloc(SCAN_CHUNK_BYTES);
+    if (!s || !s->text || (for_file && !s->chunk)) {
+        snprintf(info->error, sizeof info->error, "%s: out of memory for the read buffers", name);
+        src_free(s);
         return NULL;
     }
     s->name = name;
     s->fd = -1;
-    s->mem = NULL;
-    s->mem_size = 0;
     s->size = UINT64_MAX;
-    s->chunk_pos = s->chunk_len = 0;
-    s->offset = 0;
-    s->line = 0;
-    s->io_errno = 0;
     return s;
 }
 
@@ -207,12 +212,12 @@ int scan_read(const char *path, const scan_read_opts *opts, scan_sink sink, void
         snprintf(info->error, sizeof info->error, "(no file): no path given");
         return -1;
     }
-    scan_src *s = src_new(path, info);
+    scan_src *s = src_new(path, 1, info);
     if (!s) return -1;
     s->fd = open(path, O_RDONLY | O_CLOEXEC | O_NONBLOCK);
     if (s->fd < 0) {
         snprintf(info->error, sizeof info->error, "%s: cannot open: %s", path, strerror(errno));
-        free(s);
+        src_free(s);
         return -1;
     }
     int r = -1;
@@ -229,7 +234,7 @@ int scan_read(const char *path, const scan_read_opts *opts, scan_sink sink, void
         r = read_src(s, opts, sink, ctx, info);
     }
     close(s->fd);
-    free(s);
+    src_free(s);
     return r;
 }
 
@@ -237,12 +242,12 @@ int scan_read_mem(const char *name, const unsigned char *data, size_t size, cons
                   scan_sink sink, void *ctx, scan_read_info *info) {
     if (!info) return -1;
     if (!name) name = "(memory)";
-    scan_src *s = src_new(name, info);
+    scan_src *s = src_new(name, 0, info);
     if (!s) return -1;
     s->mem = data;
     s->mem_size = data ? size : 0;
     s->size = s->mem_size;
     int r = read_src(s, opts, sink, ctx, info);
-    free(s);
+    src_free(s);
     return r;
 }

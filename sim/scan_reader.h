@@ -21,12 +21,12 @@ typedef struct scan_src {
     const unsigned char *mem;         // memory source (fd == -1)
     size_t mem_size;
     uint64_t size;                    // total bytes when known (memory, regular file), else UINT64_MAX
-    unsigned char chunk[SCAN_CHUNK_BYTES];
+    unsigned char *chunk;             // SCAN_CHUNK_BYTES, file sources only
     size_t chunk_pos, chunk_len;      // unread bytes of a file source are chunk[chunk_pos, chunk_len)
     uint64_t offset;                  // bytes consumed so far
     uint64_t line;                    // number of the last line returned by scan_src_line
     int io_errno;                     // errno of a failed read(2), 0 when none
-    char text[SCAN_LINE_MAX + 2];     // the current line, NUL-terminated
+    char *text;                       // SCAN_LINE_MAX + 2 bytes: the current line, NUL-terminated
 } scan_src;
 
 typedef struct scan_ctx {

@@ -1,6 +1,6 @@
 // The bounded byte source under every reader: a file read in SCAN_CHUNK_BYTES chunks or a memory
-// buffer, consumed by lines (at most SCAN_LINE_MAX bytes each) or by raw byte counts. Memory held
-// is the scan_src struct itself (about 128 KiB) whatever the file size.
+// buffer, consumed by lines (at most SCAN_LINE_MAX bytes each) or by raw byte counts. Memory held:
+// one chunk (files only) and one line buffer, 128 KiB in all, whatever the file size.
 #include <errno.h>       // errno, EINTR
 #include <string.h>      // memcpy
 #include <unistd.h>      // read
@@ -13,7 +13,7 @@ static bool src_fill(scan_src *s) {
     s->chunk_pos = 0;
     s->chunk_len = 0;
     for (;;) {
-        ssize_t got = read(s->fd, s->chunk, sizeof s->chunk);
+        ssize_t got = read(s->fd, s->chunk, SCAN_CHUNK_BYTES);
         if (got > 0) {
             s->chunk_len = (size_t)got;
             return true;
@@ -81,9 +81,9 @@ size_t scan_src_peek(scan_src *s, const unsigned char **bytes, size_t n) {
         s->chunk_len -= s->chunk_pos;
         s->chunk_pos = 0;
     }
-    if (n > sizeof s->chunk) n = sizeof s->chunk;
+    if (n > SCAN_CHUNK_BYTES) n = SCAN_CHUNK_BYTES;
     while (s->chunk_len < n) {
-        ssize_t got = read(s->fd, s->chunk + s->chunk_len, sizeof s->chunk - s->chunk_len);
+        ssize_t got = read(s->fd, s->chunk + s->chunk_len, SCAN_CHUNK_BYTES - s->chunk_len);
         if (got > 0) {
             s->chunk_len += (size_t)got;
             continue;
