@@ -43,6 +43,9 @@ typedef struct modbus_srv_handler {
     // before changing anything: an exception must leave the caller's state as it was.
     // Returns MODBUS_SRV_OK or an exception code.
     int (*write)(void *ctx, int fc, uint16_t addr, uint16_t n, const uint16_t *values);
+    // Optional (may be NULL): told about a request the transport refused itself (unsupported function
+    // code: exception 01; bad quantity or byte count: 03), so the caller can set its error registers.
+    void (*rejected)(void *ctx, int fc, uint16_t addr, int exception);
     void *ctx;
 } modbus_srv_handler;
 

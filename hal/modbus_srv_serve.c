@@ -13,10 +13,19 @@
 
 static uint16_t be16(const uint8_t *p) { return (uint16_t)((p[0] << 8) | p[1]); }
 
+static int answer_refused(modbus_srv *s, const uint8_t *q, int fc, uint16_t addr, int code);
+
 static int answer_exception(modbus_srv *s, const uint8_t *q, int code) {
     s->stats.requests++;
     s->stats.exceptions++;
     return modbus_reply_exception((modbus_t *)s->mb, q, (unsigned)code) < 0 ? -1 : 1;
+}
+
+// A refusal decided here, not by the callbacks: tell the caller so its error registers show it.
+static int answer_refused(modbus_srv *s, const uint8_t *q, int fc, uint16_t addr, int code) {
+    if (s->handler.rejected)
+        s->handler.rejected(s->handler.ctx, fc, addr, code);
+    return answer_exception(s, q, code);
 }
 
 static int answer_window(modbus_srv *s, const uint8_t *q, int len, int fc, uint16_t addr, uint16_t n,
@@ -50,7 +59,7 @@ int modbus_srv_answer(modbus_srv *s, const uint8_t *q, int len) {
     }
     int fc = q[hl];
     if (fc != 3 && fc != 4 && fc != 6 && fc != 16)
-        return answer_exception(s, q, MODBUS_SRV_ILLEGAL_FUNCTION);
+        return answer_refused(s, q, fc, 0, MODBUS_SRV_ILLEGAL_FUNCTION);
     if (len < hl + 5)
         return -1;
     uint16_t addr = be16(q + hl + 1);
@@ -58,9 +67,9 @@ int modbus_srv_answer(modbus_srv *s, const uint8_t *q, int len) {
     int rc;
     if (fc == 3 || fc == 4) {
         if (n < 1 || n > MODBUS_MAX_READ_REGISTERS)
-            return answer_exception(s, q, MODBUS_SRV_ILLEGAL_VALUE);
+            return answer_refused(s, q, fc, addr, MODBUS_SRV_ILLEGAL_VALUE);
         if ((uint32_t)addr + n > 65536u)
-            return answer_exception(s, q, MODBUS_SRV_ILLEGAL_ADDRESS);
+            return answer_refused(s, q, fc, addr, MODBUS_SRV_ILLEGAL_ADDRESS);
         rc = s->handler.read(s->handler.ctx, fc, addr, n, regs);
         if (rc != MODBUS_SRV_OK)
             return answer_exception(s, q, rc);
@@ -78,11 +87,11 @@ int modbus_srv_answer(modbus_srv *s, const uint8_t *q, int len) {
         return -1;
     int bytes = q[hl + 5];
     if (n < 1 || n > MODBUS_MAX_WRITE_REGISTERS || bytes != 2 * n)
-        return answer_exception(s, q, MODBUS_SRV_ILLEGAL_VALUE);
+        return answer_refused(s, q, fc, addr, MODBUS_SRV_ILLEGAL_VALUE);
     if (len < hl + 6 + bytes)
         return -1;
     if ((uint32_t)addr + n > 65536u)
-        return answer_exception(s, q, MODBUS_SRV_ILLEGAL_ADDRESS);
+        return answer_refused(s, q, fc, addr, MODBUS_SRV_ILLEGAL_ADDRESS);
     for (uint16_t i = 0; i < n; i++)
         regs[i] = be16(q + hl + 6 + 2 * i);
     rc = s->handler.write(s->handler.ctx, fc, addr, n, regs);
