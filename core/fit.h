@@ -23,7 +23,7 @@
 // direction within the base plane, locking FIT_H keeps h. The paper's 8 parameters are
 // FIT_MASK_POSE | FIT_MASK_HW; a, len and the bend stay fixed unless a stage frees them.
 //
-// Memory: the caller declares one fit_state (static; sizeof(fit_state) is about 330 KB at the default
+// Memory: the caller declares one fit_state (static; sizeof(fit_state) is about 330 KB (host x86-64) at the default
 // capacities, dominated by two ridge_template buffers and the transformed points). No allocation.
 // Time: fit_begin costs O(n) plus, for AUTO, a bounded initialisation (angle scan over at most
 // FIT_SUBSET_MAX points); each fit_step(n) costs at most n evaluations, each O(m_stage + subset)
@@ -138,7 +138,8 @@ typedef struct fit_stage {
     float scan_fraction;      // of the footprint-guard subset, (0, 1] (AUTO's guard; 0 elsewhere = off)
     float step_scale;         // initial steps relative to the scan scale
     uint32_t evals_max;       // stage budget; running out forces the next stage
-    uint64_t time_us_max;     // stage timeout (0: none); forces the next stage, as in the paper
+    float time_fraction;      // stage timeout as a fraction of cfg.time_us_max (0: none; none when
+                              // the fit has no time budget); forces the next stage, as in the paper
 } fit_stage;
 
 // The stage table of a strategy (count written to *n). Never NULL for a valid strategy.

@@ -13,6 +13,8 @@
 // Multi-start runs AUTO may try (the chosen candidate, then yaw perturbations, then other candidates).
 #define FIT_RUNS_MAX (FIT_CANDIDATES_MAX + 2u)
 
+_Static_assert(FIT_SUBSET_MAX <= TEMPLATE_POINTS_MAX, "the initialisation uses template buffers as scratch");
+
 typedef enum fit_phase {
     FIT_PHASE_IDLE = 0, // not begun (or begin failed)
     FIT_PHASE_STAGE,    // running the stage table of the current run
@@ -30,7 +32,7 @@ typedef struct fit_minimiser {
     uint32_t free_mask;         // stage mask minus locks
     uint32_t k;                 // parameter under trial
     int32_t dir;                // +1 then -1
-    uint32_t idle;              // consecutive parameters without improvement (a full cycle: converged)
+    bool succeeded;             // the current parameter improved during this visit
     float cost;                 // objective at v
     float M;                    // plain M at v
     bool cost_valid;
@@ -55,6 +57,10 @@ typedef struct fit_state {
     float bb_lo[3], bb_hi[3];
     float r_max;                // distance cap for the nearest-point queries
     float guard_weight;         // weight of the footprint term (0: plain M, the paper's objective)
+    float base_step[FIT_PARAMS_MAX]; // initial step of each parameter at step_scale 1
+    float step_max[FIT_PARAMS_MAX];  // steps never grow beyond this
+    float base_tol[FIT_PARAMS_MAX];  // convergence threshold of each step
+    float lo[FIT_PARAMS_MAX], hi[FIT_PARAMS_MAX]; // bounds (pose entries: per-stage moves)
 
     // Base plane of the initialisation.
     float centroid[3], plane_u[3], plane_v[3], plane_n[3];
@@ -63,12 +69,17 @@ typedef struct fit_state {
     uint32_t sub_n;
     uint32_t sub_idx[FIT_SUBSET_MAX];
     float sub_h[FIT_SUBSET_MAX];   // initialisation scratch: heights above the base
+    float sub_u[FIT_SUBSET_MAX];   // initialisation scratch: in-plane coordinates
+    float sub_v[FIT_SUBSET_MAX];
     float sub_c[FIT_SUBSET_MAX];   // initialisation scratch: across coordinate
 
     // Initialisation scratch: binned profile.
     float prof_sum[FIT_PROFILE_BINS_MAX];
     float prof_cnt[FIT_PROFILE_BINS_MAX];
     float prof_mean[FIT_PROFILE_BINS_MAX];
+    float prof_max[FIT_PROFILE_BINS_MAX];
+    float prof_min[FIT_PROFILE_BINS_MAX];
+    float quad[6];               // base quadric h(u, v) over the plane frame (AUTO)
 
     uint32_t cand_n;
     fit_candidate cand[FIT_CANDIDATES_MAX];
@@ -96,9 +107,9 @@ typedef struct fit_state {
     // Template buffers: tmpl[tcur] holds the sample for (tkey, tkey_m); the other takes trials.
     ridge_template tmpl[2];
     uint32_t tcur;
-    bool tkey_valid;
-    float tkey[FIT_PARAMS_MAX];
-    uint32_t tkey_m;
+    bool tkey_valid[2];
+    float tkey[2][FIT_PARAMS_MAX];
+    uint32_t tkey_m[2];
     float wx[TEMPLATE_POINTS_MAX], wy[TEMPLATE_POINTS_MAX], wz[TEMPLATE_POINTS_MAX];
     uint32_t hints[TEMPLATE_POINTS_MAX];
     float scratch[TEMPLATE_POINTS_MAX];

@@ -1,0 +1,359 @@
+// The fit's driver: begin / step (bounded slices) / abort / suspend / resume, runs and stages.
+// Each call to fit_step performs at most the requested number of evaluations, checking the whole-fit
+// budgets and the stage's budget and timeout before each one, so a controller loop stays responsive.
+#include "fit_internal.h" // fit_state, fit_begin, fit_step
+#include "fmath.h"        // fm_isfinite, fm_absf
+
+#define FIT_TRACE_EVERY 8u // accepted improvements between trace rows within a stage
+
+static uint64_t now(const fit_state *st) { return st->cfg.now_us ? st->cfg.now_us(st->cfg.clock_ctx) : 0u; }
+
+void fit_config_default(fit_config *cfg) {
+    if (!cfg) return;
+    uint8_t *p = (uint8_t *)cfg;
+    for (uint32_t i = 0; i < (uint32_t)sizeof *cfg; i++) p[i] = 0u;
+    cfg->strategy = FIT_STRATEGY_AUTO;
+    cfg->probe = RIDGE_PROBE_SURFACE;
+    cfg->m = TEMPLATE_POINTS_DEFAULT;
+}
+
+void fit_trace_add(fit_state *st, float M, float cost) {
+    fit_result *r = &st->result;
+    if (r->trace_n >= FIT_TRACE_MAX) return;
+    fit_trace_row *t = &r->trace[r->trace_n++];
+    uint64_t n = now(st);
+    t->t_us = n >= st->t0 ? n - st->t0 : 0u;
+    t->M = M;
+    t->cost = cost;
+    t->evals = st->evals;
+    t->run = (uint16_t)st->run;
+    t->stage = (uint16_t)st->stage;
+    t->m = st->stage_m;
+}
+
+static void start_stage(fit_state *st) {
+    const fit_stage *sg = &st->stages[st->stage];
+    pose p;
+    fit_pose_of(&st->ref, st->mn.v, &p);
+    st->ref = p;
+    for (uint32_t k = FIT_TX; k <= FIT_RZ; k++) st->mn.v[k] = 0.0f;
+    uint32_t m = (uint32_t)(sg->template_fraction * (float)st->m_full + 0.5f);
+    if (m < 8u) m = 8u;
+    if (m > st->m_full) m = st->m_full;
+    if (m != st->stage_m)
+        for (uint32_t i = 0; i < TEMPLATE_POINTS_MAX; i++) st->hints[i] = BINS_NO_HINT;
+    st->stage_m = m;
+    uint32_t sub = 0;
+    if (st->guard_weight > 0.0f && sg->scan_fraction > 0.0f) {
+        sub = (uint32_t)(sg->scan_fraction * (float)st->sub_n + 0.5f);
+        if (sub < 32u) sub = 32u;
+        if (sub > st->sub_n) sub = st->sub_n;
+    }
+    st->stage_sub = sub;
+    st->stage_evals = 0;
+    st->stage_t0 = now(st);
+    fit_min_start(st, sg->free_mask, sg->step_scale);
+}
+
+static void start_run(fit_state *st) {
+    const fit_start *s = &st->runs[st->run];
+    st->ref = s->pose;
+    for (uint32_t p = 0; p < FIT_PARAMS_MAX; p++) st->mn.v[p] = p <= FIT_RZ ? 0.0f : s->intr[p];
+    st->h_sign = s->h_sign;
+    st->h_min_abs = s->h_min_abs;
+    fit_init_limits(st);
+    st->stage = 0;
+    st->stage_m = 0;
+    start_stage(st);
+}
+
+static core_err check_config(const fit_config *c) {
+    if ((uint32_t)c->strategy >= (uint32_t)FIT_STRATEGY_COUNT) return CORE_ERR_ARG;
+    if ((uint32_t)c->probe > (uint32_t)RIDGE_PROBE_VERTICAL) return CORE_ERR_ARG;
+    if (!fm_isfinite(c->tip_r) || !fm_isfinite(c->tol) || !fm_isfinite(c->h_lo) || !fm_isfinite(c->h_hi) ||
+        !fm_isfinite(c->w_lo) || !fm_isfinite(c->w_hi))
+        return CORE_ERR_NAN;
+    for (uint32_t k = 0; k < 3u; k++)
+        if (!fm_isfinite(c->origin[k]) || !fm_isfinite(c->start_point[k])) return CORE_ERR_NAN;
+    if (c->tip_r < 0.0f || c->tol < 0.0f || c->tol >= 1.0f) return CORE_ERR_ARG;
+    if (c->m > TEMPLATE_POINTS_MAX || c->evals_max > FIT_EVALS_MAX) return CORE_ERR_ARG;
+    if (c->time_us_max > 0u && !c->now_us) return CORE_ERR_ARG;
+    if (c->strategy == FIT_STRATEGY_D && !c->has_start) return CORE_ERR_ARG;
+    if (c->has_h_bounds && !(c->h_lo < c->h_hi)) return CORE_ERR_ARG;
+    if (c->has_w_bounds && !(c->w_lo < c->w_hi && c->w_hi > 0.0f)) return CORE_ERR_ARG;
+    return CORE_OK;
+}
+
+// Start from params: D always, AUTO or A-C when given. The guard stays on (no floor on |h|).
+static core_err begin_from_params(fit_state *st, const fit_params *p) {
+    if (!fit_start_from_params(st, p, &st->runs[0])) return CORE_ERR_ARG;
+    st->runs_n = 1;
+    float h = fm_absf(p->h), w = p->w;
+    st->r_max = fm_maxf(fm_maxf(3.0f * h, 2.0f * w), 4.0f * st->spacing);
+    if (st->cfg.strategy == FIT_STRATEGY_AUTO || st->cfg.strategy == FIT_STRATEGY_D) st->guard_weight = 1.0f;
+    return CORE_OK;
+}
+
+core_err fit_begin(fit_state *st, const fit_config *cfg, const bins *scan) {
+    if (!st || !cfg || !scan) return CORE_ERR_ARG;
+    st->phase = FIT_PHASE_IDLE;
+    core_err e = check_config(cfg);
+    if (e != CORE_OK) return e;
+    st->cfg = *cfg;
+    if (st->cfg.m == 0u) st->cfg.m = TEMPLATE_POINTS_DEFAULT;
+    if (st->cfg.tol == 0.0f) st->cfg.tol = 1e-3f;
+    st->m_full = st->cfg.m;
+    st->evals_max = st->cfg.evals_max ? st->cfg.evals_max : FIT_EVALS_MAX;
+    st->scan = scan;
+    st->evals = 0;
+    st->t0 = now(st);
+    st->suspended = st->aborted = st->stepped = false;
+    st->best_valid = false;
+    st->stop = FIT_STOP_NONE;
+    st->cand_n = 0;
+    st->tcur = 0;
+    st->tkey_valid[0] = st->tkey_valid[1] = false;
+    st->guard_weight = 0.0f;
+    st->run = 0;
+    {
+        uint8_t *r = (uint8_t *)&st->result;
+        for (uint32_t i = 0; i < (uint32_t)sizeof st->result; i++) r[i] = 0u;
+    }
+    st->result.strategy = st->cfg.strategy;
+    if (scan->n == 0u) return CORE_ERR_EMPTY;
+    e = fit_init_scale(st);
+    if (e != CORE_OK) return e;
+    st->stages = fit_strategy_stages(st->cfg.strategy, &st->stages_n);
+    if (st->cfg.has_start) {
+        e = begin_from_params(st, &st->cfg.start);
+        if (e != CORE_OK) return e;
+    } else if (st->cfg.strategy == FIT_STRATEGY_AUTO) {
+        e = fit_init_auto(st);
+        st->result.noise_sigma = st->noise_sigma;
+        st->result.spacing = st->spacing;
+        st->result.candidates = st->cand_n;
+        if (e == CORE_ERR_NO_RIDGE) {
+            st->phase = FIT_PHASE_NO_RIDGE;
+            st->stop = st->result.stop = FIT_STOP_NO_RIDGE;
+            uint64_t n = now(st);
+            st->result.elapsed_us = n >= st->t0 ? n - st->t0 : 0u;
+            return e;
+        }
+        if (e != CORE_OK) return e;
+    } else {
+        fit_init_naive(st);
+    }
+    st->result.noise_sigma = st->noise_sigma;
+    st->result.spacing = st->spacing;
+    st->result.candidates = st->cand_n;
+    start_run(st);
+    st->phase = FIT_PHASE_STAGE;
+    fit_trace_add(st, 0.0f, 0.0f);
+    st->result.trace_n = 0; // the first real row comes after the first evaluation
+    return CORE_OK;
+}
+
+static void save_run_best(fit_state *st) {
+    fit_pose_of(&st->ref, st->mn.v, &st->best_pose);
+    for (uint32_t p = 0; p < FIT_PARAMS_MAX; p++) st->best_intr[p] = p <= FIT_RZ ? 0.0f : st->mn.v[p];
+    st->best_cost = st->mn.cost;
+    st->best_valid = true;
+}
+
+// A run failed when AUTO's h ended pinned at its floor (the collapse the guard resists) or the
+// template sits where the scan is not (M near the cap).
+static bool run_failed(const fit_state *st) {
+    if (st->h_min_abs > 0.0f && fm_absf(st->mn.v[FIT_H]) <= 1.05f * st->h_min_abs) return true;
+    return st->mn.M > 0.5f * st->r_max;
+}
+
+static void end_run(fit_state *st, bool *more) {
+    bool better = !st->best_valid || st->mn.cost < st->best_cost;
+    bool failed = run_failed(st);
+    if (better) save_run_best(st);
+    *more = false;
+    if (st->cfg.strategy == FIT_STRATEGY_AUTO && failed && st->run + 1u < st->runs_n) {
+        st->run++;
+        start_run(st);
+        *more = true;
+    }
+}
+
+static int finish(fit_state *st) {
+    if (!st->best_valid) save_run_best(st);
+    core_err e = fit_finalise(st);
+    if (e == CORE_ERR_NO_RIDGE) {
+        st->phase = FIT_PHASE_NO_RIDGE;
+        st->result.stop = FIT_STOP_NO_RIDGE;
+        return CORE_ERR_NO_RIDGE;
+    }
+    if (e != CORE_OK) {
+        st->phase = FIT_PHASE_IDLE;
+        return e;
+    }
+    st->result.stop = st->stop;
+    st->phase = FIT_PHASE_DONE;
+    return CORE_OK;
+}
+
+int fit_step(fit_state *st, uint32_t evals_max) {
+    if (!st || evals_max == 0u) return CORE_ERR_ARG;
+    switch (st->phase) {
+    case FIT_PHASE_IDLE: return CORE_ERR_STATE;
+    case FIT_PHASE_DONE: return CORE_OK;
+    case FIT_PHASE_NO_RIDGE: return CORE_ERR_NO_RIDGE;
+    case FIT_PHASE_FINAL:
+    case FIT_PHASE_STAGE:
+    default: break;
+    }
+    if (st->aborted) {
+        st->stop = FIT_STOP_ABORTED;
+        return finish(st);
+    }
+    if (st->suspended) return FIT_SUSPENDED;
+    st->stepped = true;
+    for (uint32_t i = 0; i < evals_max; i++) {
+        uint64_t t = now(st);
+        if (st->evals >= st->evals_max) {
+            st->stop = FIT_STOP_EVALS;
+            fit_trace_add(st, st->mn.M, st->mn.cost);
+            return finish(st);
+        }
+        if (st->cfg.time_us_max > 0u && t - st->t0 >= st->cfg.time_us_max) {
+            st->stop = FIT_STOP_TIMEOUT;
+            fit_trace_add(st, st->mn.M, st->mn.cost);
+            return finish(st);
+        }
+        uint32_t before = st->evals;
+        float cost_before = st->mn.cost;
+        bool valid_before = st->mn.cost_valid;
+        int r = fit_min_iterate(st);
+        if (r < 0) {
+            st->phase = FIT_PHASE_IDLE;
+            return r;
+        }
+        st->stage_evals += st->evals - before;
+        if (!valid_before || st->mn.cost < cost_before) {
+            static const uint32_t every = FIT_TRACE_EVERY;
+            if (!valid_before || st->stage_evals % every == 0u) fit_trace_add(st, st->mn.M, st->mn.cost);
+        }
+        const fit_stage *sg = &st->stages[st->stage];
+        uint64_t stage_to = (st->cfg.time_us_max > 0u && sg->time_fraction > 0.0f)
+                                ? (uint64_t)(sg->time_fraction * (float)st->cfg.time_us_max)
+                                : 0u;
+        bool stage_timeout = stage_to > 0u && now(st) - st->stage_t0 >= stage_to;
+        bool stage_budget = st->stage_evals >= sg->evals_max;
+        if (r == 1 || stage_timeout || stage_budget) {
+            fit_trace_add(st, st->mn.M, st->mn.cost);
+            if (st->stage + 1u < st->stages_n) {
+                st->stage++;
+                start_stage(st);
+                continue;
+            }
+            st->stop = r == 1 ? FIT_STOP_CONVERGED : (stage_timeout ? FIT_STOP_TIMEOUT : FIT_STOP_EVALS);
+            bool more;
+            end_run(st, &more);
+            if (more) continue;
+            return finish(st);
+        }
+    }
+    return FIT_RUNNING;
+}
+
+core_err fit_abort(fit_state *st) {
+    if (!st) return CORE_ERR_ARG;
+    if (st->phase != FIT_PHASE_STAGE) return CORE_ERR_STATE;
+    st->aborted = true;
+    st->suspended = false;
+    return CORE_OK;
+}
+
+core_err fit_suspend(fit_state *st) {
+    if (!st) return CORE_ERR_ARG;
+    if (st->phase != FIT_PHASE_STAGE || st->aborted) return CORE_ERR_STATE;
+    st->suspended = true;
+    return CORE_OK;
+}
+
+static bool may_edit(const fit_state *st) {
+    return st->phase == FIT_PHASE_STAGE && !st->aborted && (st->suspended || !st->stepped);
+}
+
+core_err fit_set_params(fit_state *st, const fit_params *p) {
+    if (!st || !p) return CORE_ERR_ARG;
+    if (!may_edit(st)) return CORE_ERR_STATE;
+    const float *f = (const float *)p;
+    for (uint32_t i = 0; i < (uint32_t)(sizeof *p / sizeof(float)); i++)
+        if (!fm_isfinite(f[i])) return CORE_ERR_NAN;
+    float n2 = p->normal[0] * p->normal[0] + p->normal[1] * p->normal[1] + p->normal[2] * p->normal[2];
+    float d2 = p->axis_dir[0] * p->axis_dir[0] + p->axis_dir[1] * p->axis_dir[1] + p->axis_dir[2] * p->axis_dir[2];
+    if (fm_absf(n2 - 1.0f) > 1e-3f || fm_absf(d2 - 1.0f) > 1e-3f) return CORE_ERR_ARG;
+    fit_start s;
+    if (!fit_start_from_params(st, p, &s)) return CORE_ERR_ARG;
+    st->runs[0] = s;
+    st->runs_n = 1;
+    st->run = 0;
+    st->best_valid = false;
+    start_run(st);
+    return CORE_OK;
+}
+
+core_err fit_set_locks(fit_state *st, uint32_t lock_mask) {
+    if (!st) return CORE_ERR_ARG;
+    if (!may_edit(st)) return CORE_ERR_STATE;
+    st->cfg.lock_mask = lock_mask;
+    st->mn.free_mask &= ~lock_mask;
+    return CORE_OK;
+}
+
+core_err fit_resume(fit_state *st) {
+    if (!st) return CORE_ERR_ARG;
+    if (st->phase != FIT_PHASE_STAGE || !st->suspended) return CORE_ERR_STATE;
+    // Restart the stage table from the current parameters, one run, fresh steps.
+    fit_start s;
+    fit_pose_of(&st->ref, st->mn.v, &s.pose);
+    for (uint32_t p = 0; p < FIT_PARAMS_MAX; p++) s.intr[p] = p <= FIT_RZ ? 0.0f : st->mn.v[p];
+    s.h_sign = st->h_sign;
+    s.h_min_abs = st->h_min_abs;
+    st->runs[0] = s;
+    st->runs_n = 1;
+    st->run = 0;
+    st->best_valid = false;
+    st->suspended = false;
+    start_run(st);
+    return CORE_OK;
+}
+
+core_err fit_get_params(const fit_state *st, fit_params *out) {
+    if (!st || !out) return CORE_ERR_ARG;
+    if (st->phase == FIT_PHASE_IDLE || st->phase == FIT_PHASE_NO_RIDGE) return CORE_ERR_STATE;
+    if (st->phase == FIT_PHASE_DONE) {
+        *out = st->result.params;
+        return CORE_OK;
+    }
+    pose p;
+    fit_pose_of(&st->ref, st->mn.v, &p);
+    fit_params_of(st, &p, st->mn.v, out);
+    return CORE_OK;
+}
+
+core_err fit_get_result(const fit_state *st, fit_result *out) {
+    if (!st || !out) return CORE_ERR_ARG;
+    if (st->phase == FIT_PHASE_NO_RIDGE) {
+        *out = st->result;
+        return CORE_ERR_NO_RIDGE;
+    }
+    if (st->phase != FIT_PHASE_DONE) return CORE_ERR_STATE;
+    *out = st->result;
+    return CORE_OK;
+}
+
+uint32_t fit_get_candidates(const fit_state *st, fit_candidate *out, uint32_t max) {
+    if (!st || !out) return 0;
+    uint32_t n = st->cand_n < max ? st->cand_n : max;
+    for (uint32_t i = 0; i < n; i++) {
+        out[i] = st->cand[i];
+        for (uint32_t k = 0; k < 3u; k++) out[i].point[k] += st->cfg.origin[k];
+    }
+    return n;
+}

@@ -1,0 +1,54 @@
+// Functions shared between the fit's source files (fit_*.c); not API (see fit.h).
+#ifndef CORE_FIT_INTERNAL_H
+#define CORE_FIT_INTERNAL_H
+
+#include "fit.h" // fit_state, fit_params
+
+// A value larger than any objective: infeasible parameters (outside the bounds or the scan's box).
+#define FIT_COST_INFEASIBLE 3.0e38f
+
+// --- fit_cost.c: parameters -> template -> objective ---
+// Pose of parameter vector v: ref followed by the local moves v[FIT_TX..FIT_RZ].
+void fit_pose_of(const pose *ref, const float v[FIT_PARAMS_MAX], pose *out);
+// The ridge_shape of the intrinsic entries of v, with the config's probe and tip radius.
+void fit_shape_of(const fit_state *st, const float v[FIT_PARAMS_MAX], ridge_shape *s);
+// Evaluates the objective at v with m template points and nsub footprint-guard points (0: plain M).
+// On success *buf is the template buffer holding T(v) (st->tcur, or the other when v resampled).
+// Counts one evaluation. Returns CORE_OK (cost FIT_COST_INFEASIBLE when v is out of the scan's box)
+// or a ridge_sample error.
+core_err fit_evaluate(fit_state *st, const float v[FIT_PARAMS_MAX], uint32_t m, uint32_t nsub,
+                      float *cost, float *M, uint32_t *buf);
+// Marks buffer buf as the current sample (after an accepted move).
+void fit_accept_buffer(fit_state *st, uint32_t buf);
+// Builds a rotation whose columns are axis (x), normal x axis (y), normal (z); axis made orthogonal.
+// Returns false when the vectors are degenerate.
+bool fit_frame_from(const float axis[3], const float normal[3], float R[9]);
+
+// --- fit_minimise.c: the pattern search ---
+void fit_min_start(fit_state *st, uint32_t free_mask, float step_scale);
+// One evaluation of the search. Returns 1 when converged, 0 to go on, a negative core_err on error.
+int fit_min_iterate(fit_state *st);
+
+// --- fit_init.c: scale of the scan, automatic and naive starts ---
+// Scale (spacing, extent, bbox) and the subset; always run by fit_begin.
+core_err fit_init_scale(fit_state *st);
+// AUTO: base plane, angle scan, candidates, runs. CORE_ERR_NO_RIDGE when nothing stands out.
+core_err fit_init_auto(fit_state *st);
+// A-C: the naive start (centroid, horizontal, default h, w).
+void fit_init_naive(fit_state *st);
+// Fills st->runs[0] from params given in the scan frame. Returns false when they are unusable.
+bool fit_start_from_params(fit_state *st, const fit_params *p, fit_start *out);
+// Steps, tolerances and bounds of every parameter for the current run.
+void fit_init_limits(fit_state *st);
+
+// --- fit_result.c: final measures ---
+// Computes st->result from the best parameters (a bounded number of evaluations and one O(n) pass).
+// Returns CORE_OK, CORE_ERR_NO_RIDGE, or an evaluation error.
+core_err fit_finalise(fit_state *st);
+// Scan-frame params of a pose and intrinsic vector.
+void fit_params_of(const fit_state *st, const pose *p, const float intr[FIT_PARAMS_MAX], fit_params *out);
+
+// --- fit.c: trace ---
+void fit_trace_add(fit_state *st, float M, float cost);
+
+#endif

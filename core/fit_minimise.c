@@ -1,0 +1,91 @@
+// Coordinate-descent pattern search, one evaluation per call so a fit runs in bounded slices.
+// Each free parameter in turn is tried at v + step, then v - step; a success keeps going the same way
+// with the step doubled (up to step_max), a failure on both sides halves the step and moves on.
+// Converged when every free step is below its tolerance. No allocation, no gradients: M is not smooth
+// (nearest-point switches), so a derivative-free search is the robust choice.
+#include "fit_internal.h" // fit_state, fit_min_iterate
+#include "fmath.h"        // fm_clampf, fm_minf
+
+static uint32_t next_free(uint32_t mask, uint32_t k) {
+    for (uint32_t i = 1; i <= FIT_PARAM_COUNT; i++) {
+        uint32_t j = (k + i) % FIT_PARAM_COUNT;
+        if (mask & FIT_BIT(j)) return j;
+    }
+    return k;
+}
+
+void fit_min_start(fit_state *st, uint32_t free_mask, float step_scale) {
+    fit_minimiser *mn = &st->mn;
+    uint32_t all = FIT_BIT(FIT_PARAM_COUNT) - 1u;
+    mn->free_mask = free_mask & ~st->cfg.lock_mask & all;
+    for (uint32_t p = 0; p < FIT_PARAM_COUNT; p++) {
+        mn->step[p] = fm_minf(st->base_step[p] * step_scale, st->step_max[p]);
+        mn->tol[p] = st->base_tol[p];
+        mn->lo[p] = st->lo[p];
+        mn->hi[p] = st->hi[p];
+        if (!(mn->step[p] > mn->tol[p])) mn->step[p] = 2.0f * mn->tol[p];
+    }
+    mn->k = next_free(mn->free_mask, FIT_PARAM_COUNT - 1u);
+    mn->dir = 1;
+    mn->succeeded = false;
+    mn->cost_valid = false;
+}
+
+static bool converged(const fit_minimiser *mn) {
+    for (uint32_t p = 0; p < FIT_PARAM_COUNT; p++)
+        if ((mn->free_mask & FIT_BIT(p)) && mn->step[p] >= mn->tol[p]) return false;
+    return true;
+}
+
+// Gives up on the current parameter for this visit and moves to the next one.
+static void fail_move(fit_minimiser *mn) {
+    if (!mn->succeeded && mn->dir > 0) {
+        mn->dir = -1;
+        return;
+    }
+    mn->step[mn->k] *= 0.5f;
+    mn->k = next_free(mn->free_mask, mn->k);
+    mn->dir = 1;
+    mn->succeeded = false;
+}
+
+int fit_min_iterate(fit_state *st) {
+    fit_minimiser *mn = &st->mn;
+    uint32_t buf;
+    if (!mn->cost_valid) {
+        core_err e = fit_evaluate(st, mn->v, st->stage_m, st->stage_sub, &mn->cost, &mn->M, &buf);
+        if (e != CORE_OK) return e;
+        if (mn->cost < FIT_COST_INFEASIBLE) fit_accept_buffer(st, buf);
+        mn->cost_valid = true;
+        return mn->free_mask == 0u ? 1 : 0;
+    }
+    if (mn->free_mask == 0u || converged(mn)) return 1;
+    // Moves pinned at a bound need no evaluation: skip them (at most two per parameter).
+    for (uint32_t tries = 0; tries < 2u * FIT_PARAM_COUNT + 2u; tries++) {
+        uint32_t k = mn->k;
+        float trial_k = fm_clampf(mn->v[k] + (float)mn->dir * mn->step[k], mn->lo[k], mn->hi[k]);
+        if (trial_k == mn->v[k]) {
+            fail_move(mn);
+            if (converged(mn)) return 1;
+            continue;
+        }
+        float trial[FIT_PARAMS_MAX];
+        for (uint32_t p = 0; p < FIT_PARAMS_MAX; p++) trial[p] = mn->v[p];
+        trial[k] = trial_k;
+        float c, M;
+        core_err e = fit_evaluate(st, trial, st->stage_m, st->stage_sub, &c, &M, &buf);
+        if (e != CORE_OK) return e;
+        if (c < mn->cost) {
+            mn->v[k] = trial_k;
+            mn->cost = c;
+            mn->M = M;
+            fit_accept_buffer(st, buf);
+            mn->step[k] = fm_minf(2.0f * mn->step[k], st->step_max[k]);
+            mn->succeeded = true;
+        } else {
+            fail_move(mn);
+        }
+        return converged(mn) ? 1 : 0;
+    }
+    return 1;
+}

@@ -1,0 +1,164 @@
+// The reported outcome of a fit: the measures of the full template at the best parameters (M, H,
+// trimmed M, rms; D with the footprint part H(S_f, T); points_used = |S_f|), the contract's h and w
+// measured on the fitted profile (ridge_measure), the pose in the scan frame, and the uncertainty.
+//
+// Uncertainty of h and w: treat the template-to-scan distances as residuals r_i with variance
+// sigma^2 ~ rms^2 = R(p) = mean r_i^2. Near the optimum R(p) ~ R0 + R''/2 (p - p0)^2, and for least
+// squares over N independent residuals Var(p) = 2 sigma^2 / (N R''). R'' comes from central second
+// differences of R at +-delta (delta = 2% of the value); N is the number of independent samples, the
+// smaller of the template points and the scan points under the template. This is the 1-D (other
+// parameters held) estimate: it ignores correlations, so it is a lower bound, but it scales correctly
+// with noise (rms) and with point count. Undetermined (R'' <= 0): sigma = |value|.
+#include "dist.h"         // dist_template_to_scan
+#include "fit_internal.h" // fit_finalise
+#include "fmath.h"        // fm_sqrtf, fm_absf
+
+#define FIT_NOISE_K_FIT 4.0f // a fitted |h| within this many noise sigmas is no ridge
+#define FIT_SIGMA_K 3.0f     // nor one within this many of its own uncertainty
+
+void fit_params_of(const fit_state *st, const pose *p, const float intr[FIT_PARAMS_MAX], fit_params *out) {
+    for (uint32_t k = 0; k < 3u; k++) {
+        out->axis_point[k] = p->t[k] + st->cfg.origin[k];
+        out->axis_dir[k] = p->R[k * 3u];
+        out->normal[k] = p->R[k * 3u + 2u];
+    }
+    out->h = intr[FIT_H], out->w = intr[FIT_W], out->a = intr[FIT_A], out->len = intr[FIT_LEN];
+    out->c1[0] = intr[FIT_C1Y], out->c1[1] = intr[FIT_C1Z];
+    out->c3[0] = intr[FIT_C3Y], out->c3[1] = intr[FIT_C3Z];
+}
+
+// Mean squared capped distance of T(v) with m points (one evaluation).
+static core_err rms2_at(fit_state *st, const float v[FIT_PARAMS_MAX], uint32_t m, float *out) {
+    float c, M;
+    uint32_t buf;
+    core_err e = fit_evaluate(st, v, m, 0u, &c, &M, &buf);
+    if (e != CORE_OK) return e;
+    if (!(c < FIT_COST_INFEASIBLE)) {
+        *out = -1.0f;
+        return CORE_OK;
+    }
+    uint32_t mt = st->tmpl[buf].m < m ? st->tmpl[buf].m : m;
+    float s = 0.0f;
+    for (uint32_t i = 0; i < mt; i++) {
+        float d = bins_nearest(st->scan, st->wx[i], st->wy[i], st->wz[i], st->r_max, &st->hints[i]);
+        s += d * d;
+    }
+    *out = mt ? s / (float)mt : -1.0f;
+    return CORE_OK;
+}
+
+static float sigma_of(fit_state *st, float v[FIT_PARAMS_MAX], uint32_t p, float R0, float n_eff, core_err *e) {
+    float x0 = v[p];
+    float d = fm_maxf(0.02f * fm_absf(x0), st->base_tol[p] * 4.0f);
+    float Rp, Rm;
+    v[p] = x0 + d;
+    *e = rms2_at(st, v, st->m_full, &Rp);
+    v[p] = x0 - d;
+    if (*e == CORE_OK) *e = rms2_at(st, v, st->m_full, &Rm);
+    v[p] = x0;
+    if (*e != CORE_OK || Rp < 0.0f || Rm < 0.0f) return fm_absf(x0);
+    float curv = (Rp - 2.0f * R0 + Rm) / (d * d);
+    if (!(curv > 0.0f)) return fm_absf(x0);
+    return fm_sqrtf(2.0f * R0 / (n_eff * curv));
+}
+
+core_err fit_finalise(fit_state *st) {
+    fit_result *r = &st->result;
+    st->ref = st->best_pose;
+    float v[FIT_PARAMS_MAX];
+    for (uint32_t p = 0; p < FIT_PARAMS_MAX; p++) v[p] = p <= FIT_RZ ? 0.0f : st->best_intr[p];
+    uint32_t m = st->m_full;
+    for (uint32_t i = 0; i < TEMPLATE_POINTS_MAX; i++) st->hints[i] = BINS_NO_HINT;
+    float R0;
+    core_err e = rms2_at(st, v, m, &R0);
+    if (e != CORE_OK) return e;
+    uint32_t buf = st->tcur;
+    for (uint32_t k = 0; k < 2u; k++)
+        if (st->tkey_valid[k] && st->tkey_m[k] == m) buf = k;
+    const ridge_template *t = &st->tmpl[buf];
+    uint32_t mt = t->m < m ? t->m : m;
+    dist_query q = {st->wx, st->wy, st->wz, 0, mt, 3.0e38f, st->hints, 0.1f, st->scratch};
+    dist_stats ds;
+    e = dist_template_to_scan(st->scan, &q, &ds);
+    if (e != CORE_OK) return e;
+    r->M = ds.M, r->H = ds.H, r->M_trim = ds.M_trim, r->rms = ds.rms, r->m = mt;
+    fit_params_of(st, &st->best_pose, v, &r->params);
+    for (uint32_t k = 0; k < 3u; k++) {
+        r->axis_point[k] = r->params.axis_point[k];
+        r->axis_dir[k] = r->params.axis_dir[k];
+        r->normal[k] = r->params.normal[k];
+    }
+    // Footprint S_f over every scan point, and H(S_f, T) against the template in its own grid.
+    bins tb;
+    e = bins_build(&tb, st->wx, st->wy, st->wz, mt, st->tcell_start, st->tcursor, FIT_TEMPLATE_CELLS_MAX, 0.0f);
+    if (e != CORE_OK) return e;
+    const bins *b = st->scan;
+    float half_len = 0.5f * v[FIT_LEN], half_a = 0.5f * v[FIT_A], hsf = 0.0f;
+    uint32_t used = 0, hint = BINS_NO_HINT;
+    for (uint32_t i = 0; i < b->n; i++) {
+        float p3[3] = {b->x[i], b->y[i], b->z[i]}, l[3];
+        geom_apply_inverse_point(&st->best_pose, p3, l);
+        if (fm_absf(l[0]) > half_len || fm_absf(l[1]) > half_a) continue;
+        used++;
+        hsf = fm_maxf(hsf, bins_nearest(&tb, p3[0], p3[1], p3[2], 3.0e38f, &hint));
+    }
+    r->points_used = used;
+    r->D = fm_maxf(r->H, hsf);
+    // The contract's h, w: measured on the fitted surface profile.
+    ridge_shape s;
+    fit_shape_of(st, v, &s);
+    float hm = 0.0f, wm = 0.0f;
+    core_err me = ridge_measure(&s, &hm, &wm);
+    // Uncertainty (4 evaluations).
+    float n_eff = (float)(used < mt ? used : mt);
+    if (n_eff < 1.0f) n_eff = 1.0f;
+    core_err se = CORE_OK;
+    float sh = sigma_of(st, v, FIT_H, R0, n_eff, &se);
+    if (se == CORE_OK) r->h_sigma = sh * (v[FIT_H] != 0.0f ? fm_absf(hm / v[FIT_H]) : 1.0f);
+    float sw = sigma_of(st, v, FIT_W, R0, n_eff, &se);
+    if (se == CORE_OK) r->w_sigma = sw * (v[FIT_W] != 0.0f ? wm / v[FIT_W] : 1.0f);
+    r->h = hm, r->w = wm;
+    r->evaluations = st->evals;
+    uint64_t n = st->cfg.now_us ? st->cfg.now_us(st->cfg.clock_ctx) : 0u;
+    r->elapsed_us = n >= st->t0 ? n - st->t0 : 0u;
+    r->noise_sigma = st->noise_sigma;
+    r->spacing = st->spacing;
+    r->candidates = st->cand_n;
+    if (me != CORE_OK) return CORE_ERR_NO_RIDGE;
+    float floor_h = fm_maxf(FIT_NOISE_K_FIT * st->noise_sigma, FIT_SIGMA_K * r->h_sigma);
+    if (fm_absf(hm) <= floor_h) return CORE_ERR_NO_RIDGE;
+    return CORE_OK;
+}
+
+core_err fit_measure_params(fit_state *st, const fit_params *p, uint32_t m, float *M_out, float *H_out) {
+    if (!st || !p || !M_out || !H_out || m == 0u || m > TEMPLATE_POINTS_MAX) return CORE_ERR_ARG;
+    if (st->phase == FIT_PHASE_IDLE || (st->phase == FIT_PHASE_STAGE && st->stepped && !st->suspended))
+        return CORE_ERR_STATE;
+    const float *f = (const float *)p;
+    for (uint32_t i = 0; i < (uint32_t)(sizeof *p / sizeof(float)); i++)
+        if (!fm_isfinite(f[i])) return CORE_ERR_NAN;
+    fit_start s;
+    if (!fit_start_from_params(st, p, &s)) return CORE_ERR_ARG;
+    pose keep = st->ref;
+    st->ref = s.pose;
+    float v[FIT_PARAMS_MAX];
+    for (uint32_t q = 0; q < FIT_PARAMS_MAX; q++) v[q] = q <= FIT_RZ ? 0.0f : s.intr[q];
+    float c, M;
+    uint32_t buf;
+    uint32_t evals = st->evals;
+    core_err e = fit_evaluate(st, v, m, 0u, &c, &M, &buf);
+    st->evals = evals;
+    st->ref = keep;
+    if (e != CORE_OK) return e;
+    const ridge_template *t = &st->tmpl[buf];
+    uint32_t mt = t->m < m ? t->m : m;
+    // Re-transform (fit_evaluate may have left the points of an infeasible pose untransformed).
+    geom_apply(&s.pose, t->x, t->y, t->z, mt, st->wx, st->wy, st->wz);
+    dist_query q = {st->wx, st->wy, st->wz, 0, mt, 3.0e38f, 0, 0.0f, 0};
+    dist_stats ds;
+    e = dist_template_to_scan(st->scan, &q, &ds);
+    if (e != CORE_OK) return e;
+    *M_out = ds.M;
+    *H_out = ds.H;
+    return CORE_OK;
+}
