@@ -166,8 +166,17 @@ static int read_src(scan_src *s, const scan_read_opts *opts, scan_sink sink, voi
         if (s->io_errno) return scan_fail(&c, "read error: %s", strerror(s->io_errno));
         return scan_fail_byte(&c, 0, "empty file");
     }
-    if (f == SCAN_FMT_AUTO) f = format_from_name(s->name);
-    if (f == SCAN_FMT_AUTO) f = format_from_bytes(head, head_n);
+    if (head_n >= 3 && head[0] == 0xEF && head[1] == 0xBB && head[2] == 0xBF) { // UTF-8 byte order mark
+        scan_src_skip(s, 3);
+        head_n = scan_src_peek(s, &head, 4096);
+        if (head_n == 0) return scan_fail_byte(&c, 3, "no data after the byte order mark");
+    }
+    if (f == SCAN_FMT_AUTO) {
+        f = format_from_name(s->name);
+        scan_format sniffed = format_from_bytes(head, head_n);
+        // .txt/.asc/.xyz exports with a header row ("//X,Y,Z", "x y z") read as CSV
+        if (f == SCAN_FMT_AUTO || (f == SCAN_FMT_XYZ && sniffed == SCAN_FMT_CSV)) f = sniffed;
+    }
     switch (f) {
     case SCAN_FMT_XYZ: return scan_read_xyz(&c);
     case SCAN_FMT_CSV: return scan_read_csv(&c);

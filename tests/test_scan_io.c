@@ -245,6 +245,13 @@ static void text_variants(void) {
     put_text("v.csv", "//X;\"y [mm]\";Z;\"a \"\"quoted\"\" name\"\n1;2;3;x\n\n4;5;6;\"q;r\"\n");
     CHECK(scan_read(path_of("v.csv"), &o, sink_collect, &c, &info) == 0);
     CHECK(c.n == 2 && c.x[0] == 1 && c.y[0] == 2 && c.z[1] == 6);
+    c.n = 0;
+    put_text("bom.csv", "\xEF\xBB\xBFX,Y,Z\r\n1,2,3\r\n");
+    CHECK(scan_read(path_of("bom.csv"), &o, sink_collect, &c, &info) == 0 && c.n == 1 && c.x[0] == 1);
+    c.n = 0;
+    put_text("hdr.txt", "//X Y Z Nx\n1 2 3 0\n4 5 6 1\n"); // a CloudCompare export with a header row
+    CHECK(scan_read(path_of("hdr.txt"), &o, sink_collect, &c, &info) == 0 && c.n == 2 && c.z[1] == 6);
+    CHECK(!strcmp(info.format, "csv"));
     collect_free(&c);
 }
 
