@@ -418,6 +418,12 @@ static void errors_pcd(void) {
     memset(b + n, 0, 24);
     put_file("tb.pcd", b, n + 20);
     CHECK(expect_error("tb.pcd", SCAN_FMT_AUTO, "byte", "file ends in point 2 of 2 (truncated binary body)"));
+    put_file("fewer_b.pcd", b, n + 24 + 12);
+    char at[32];
+    snprintf(at, sizeof at, "byte %zu", n + 24);
+    CHECK(expect_error("fewer_b.pcd", SCAN_FMT_AUTO, at, "data after the last point"));
+    put_text("fewer_a.pcd", "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 1\nHEIGHT 1\nDATA ascii\n1 2 3\n\n4 5 6\n");
+    CHECK(expect_error("fewer_a.pcd", SCAN_FMT_AUTO, "line 10", "more points than the header's POINTS 1"));
     // binary_compressed with corrupt LZF data: sizes right, bytes garbage
     const char *hc = "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 4\nHEIGHT 1\nDATA binary_compressed\n";
     n = strlen(hc);
