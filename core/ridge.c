@@ -11,7 +11,7 @@
 // the equal-arclength rows within ~1e-6 of the length of each other).
 #define TRAJ_STEPS 64u
 // Chords per profile span in the table from which the dense polyline is placed at equal arclength.
-#define PROFILE_FINE_PER_SPAN 64u
+#define PROFILE_FINE_PER_SPAN 32u
 #define PROFILE_FINE (PROFILE_FINE_PER_SPAN * (RIDGE_PROFILE_CPS - 3u))
 // The fine table lives in the template's weight array until the samples are written.
 _Static_assert(TEMPLATE_POINTS_MAX >= PROFILE_FINE + 1u, "weight[] doubles as the profile's fine table");
@@ -170,16 +170,24 @@ static void profile_point(const profile_line *pl, float t, float *y, float *z, f
 }
 
 // Dense undilated polyline at equal arclength (RIDGE_PROFILE_SAMPLES_MAX vertices), placed from a
-// fine chord table held in `fine` (PROFILE_FINE + 1 floats).
+// fine arclength table held in `fine` (PROFILE_FINE + 1 floats). The table integrates the curve's
+// speed (Simpson on pairs of steps, O(h^4)), not chords, so prof_len is the curve's true length to
+// ~1e-7 and the vertices' cum[] are their arclengths, not the shorter chord sums.
 static void profile_polyline(profile_line *pl, ridge_template *t, float *fine) {
-    float py, pz, y, z, dy, dz;
-    profile_point(pl, 0.0f, &py, &pz, &dy, &dz);
+    float y, z, dy, dz, sp[3];
+    const float dt = 1.0f / (float)PROFILE_FINE;
     fine[0] = 0.0f;
-    for (uint32_t i = 1u; i <= PROFILE_FINE; i++) {
-        profile_point(pl, (float)i / (float)PROFILE_FINE, &y, &z, &dy, &dz);
-        fine[i] = fine[i - 1u] + fm_sqrtf((y - py) * (y - py) + (z - pz) * (z - pz));
-        py = y;
-        pz = z;
+    profile_point(pl, 0.0f, &y, &z, &dy, &dz);
+    sp[0] = fm_sqrtf(dy * dy + dz * dz);
+    for (uint32_t i = 0u; i + 2u <= PROFILE_FINE; i += 2u) {
+        profile_point(pl, (float)(i + 1u) * dt, &y, &z, &dy, &dz);
+        sp[1] = fm_sqrtf(dy * dy + dz * dz);
+        profile_point(pl, (float)(i + 2u) * dt, &y, &z, &dy, &dz);
+        sp[2] = fm_sqrtf(dy * dy + dz * dz);
+        // First half of the panel by the 3-point rule (5, 8, -1) / 12, the whole by Simpson.
+        fine[i + 1u] = fine[i] + dt * (5.0f * sp[0] + 8.0f * sp[1] - sp[2]) / 12.0f;
+        fine[i + 2u] = fine[i] + dt * (sp[0] + 4.0f * sp[1] + sp[2]) / 3.0f;
+        sp[0] = sp[2];
     }
     const uint32_t n = RIDGE_PROFILE_SAMPLES_MAX;
     const float total = fine[PROFILE_FINE];
@@ -191,6 +199,7 @@ static void profile_polyline(profile_line *pl, ridge_template *t, float *fine) {
         float f = d > 0.0f ? fm_clampf((target - fine[i]) / d, 0.0f, 1.0f) : 0.0f;
         float tt = j + 1u == n ? 1.0f : ((float)i + f) / (float)PROFILE_FINE;
         pl->t[j] = tt;
+        pl->cum[j] = target;
         profile_point(pl, tt, &t->prof_y[j], &t->prof_z[j], &dy, &dz);
     }
     t->prof_n = n;
@@ -276,7 +285,7 @@ core_err ridge_sample(const ridge_shape *s, uint32_t m, ridge_template *t) {
         t->prof_n = n_env;
         pl.exact = 0;
     }
-    profile_cumulate(&pl, t);
+    if (!pl.exact) profile_cumulate(&pl, t); // the envelope polyline is the surface: chord lengths
     const float prof_len = pl.cum[t->prof_n - 1u], traj_len = tr.cum[TRAJ_STEPS];
     if (!(prof_len > 0.0f) || !(traj_len > 0.0f)) return CORE_ERR_DEGENERATE;
 
@@ -317,6 +326,7 @@ core_err ridge_sample(const ridge_shape *s, uint32_t m, ridge_template *t) {
         row_frame fr;
         traj_frame(&tr, traj_param_at(&tr, sigma), &fr);
         const float inv_speed = 1.0f / fm_sqrtf(dot3(fr.dC, fr.dC));
+        float row_area = 0.0f; // summed per row, then rows: keeps the float total to ~1e-6
         for (uint32_t i = o; i < o1; i++) {
             float y = t->x[i], z = t->y[i], ty = t->z[i], tz = t->weight[i];
             float P[3], Su[3], Sv[3];
@@ -331,8 +341,9 @@ core_err ridge_sample(const ridge_shape *s, uint32_t m, ridge_template *t) {
             t->y[i] = P[1];
             t->z[i] = P[2];
             t->weight[i] = wgt;
-            area += wgt;
+            row_area += wgt;
         }
+        area += row_area;
     }
     t->m = m;
     t->area = area;

@@ -1,0 +1,586 @@
+// Goal: the ridge template T(p) (core/ridge.c, core/ridge_profile.c) is the surface it claims to be,
+// sampled by area, and its h / w measure means what the contract says.
+// Method: an independent double-precision B-spline evaluator (textbook Cox-de Boor) on the same
+// control points is the reference curve. Checks: measured h and FWHM equal the built h and w (many
+// h, w, a, grooves; also on the sampled polyline and on foreign control points); the profile is
+// flat with zero slope outside its bump; area weights are uniform and sum to profile arclength x
+// length; every sample lies on the reference surface; a collinear 15-parameter ridge in another
+// direction equals the rotated 8-parameter one; a bent trajectory's rows are perpendicular to it;
+// the ball envelope equals the analytic offset of a semicircle and a brute-force envelope of the
+// reference curve, is >= profile + r, vertical mode is envelope - r; bad arguments give their codes;
+// M(T, S) is invariant under a common rigid motion (with core/bins + core/dist); sampling time.
+#include <math.h>           // sqrt, fabs
+#include <stdlib.h>         // rand
+#include <string.h>         // memcmp
+#include <time.h>           // clock_gettime
+#include "../core/ridge.h"  // ridge_sample, ridge_measure
+#include "../core/geom.h"   // geom_rotation_xyz, geom_apply
+#include "../core/bins.h"   // bins_build
+#include "../core/dist.h"   // dist_template_to_scan
+#include "check.h"          // RUN, CHECK, CHECK_NEAR
+
+static ridge_template T1, T2; // large: static
+
+// ---- reference curve (double) ----
+static double ref_knot(int i) {
+    int k = i - 3;
+    if (k < 0) k = 0;
+    if (k > 8) k = 8;
+    return k / 8.0;
+}
+static double ref_basis(int i, int p, double t) {
+    if (p == 0) {
+        double a = ref_knot(i), b = ref_knot(i + 1);
+        return (a < b && ((t >= a && t < b) || (t >= 1.0 && b == 1.0))) ? 1.0 : 0.0;
+    }
+    double v = 0.0, d1 = ref_knot(i + p) - ref_knot(i), d2 = ref_knot(i + p + 1) - ref_knot(i + 1);
+    if (d1 > 0.0) v += (t - ref_knot(i)) / d1 * ref_basis(i, p - 1, t);
+    if (d2 > 0.0) v += (ref_knot(i + p + 1) - t) / d2 * ref_basis(i + 1, p - 1, t);
+    return v;
+}
+static void ref_curve(const float *cy, const float *cz, double t, double *y, double *z) {
+    *y = *z = 0.0;
+    for (int i = 0; i < 11; i++) {
+        double b = ref_basis(i, 3, t);
+        *y += b * cy[i];
+        *z += b * cz[i];
+    }
+}
+// z of the reference curve at a given y (y(t) increases: bisection on t).
+static double ref_z_at(const float *cy, const float *cz, double y) {
+    double lo = 0.0, hi = 1.0, yy, zz;
+    for (int it = 0; it < 60; it++) {
+        double m = 0.5 * (lo + hi);
+        ref_curve(cy, cz, m, &yy, &zz);
+        if (yy < y) lo = m;
+        else hi = m;
+    }
+    ref_curve(cy, cz, 0.5 * (lo + hi), &yy, &zz);
+    return zz;
+}
+static double ref_arclength(const float *cy, const float *cz) {
+    double L = 0.0, py, pz, y, z;
+    const int K = 40000;
+    ref_curve(cy, cz, 0.0, &py, &pz);
+    for (int k = 1; k <= K; k++) {
+        ref_curve(cy, cz, (double)k / K, &y, &z);
+        L += sqrt((y - py) * (y - py) + (z - pz) * (z - pz));
+        py = y;
+        pz = z;
+    }
+    return L;
+}
+// Linear interpolation of a polyline's z at y (y non-decreasing).
+static double poly_z_at(const float *py, const float *pz, unsigned n, double y) {
+    if (y <= py[0]) return pz[0];
+    for (unsigned j = 1; j < n; j++)
+        if (py[j] >= y) {
+            double d = py[j] - py[j - 1];
+            double f = d > 0 ? (y - py[j - 1]) / d : 1.0;
+            return pz[j - 1] + f * (pz[j] - pz[j - 1]);
+        }
+    return pz[n - 1];
+}
+
+static double now_s(void) {
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return ts.tv_sec + ts.tv_nsec * 1e-9;
+}
+
+// ---- cases ----
+static void measure_equals_build(void) {
+    const float hs[] = {0.05f, 0.3f, 2.0f, 5.0f, -1.5f, -0.2f};
+    const float ws[] = {0.3f, 2.7f, 10.0f, 55.0f};
+    const float as[] = {2.5f, 4.0f, 10.0f};
+    double worst_h = 0.0, worst_w = 0.0;
+    for (unsigned i = 0; i < 6; i++)
+        for (unsigned j = 0; j < 4; j++)
+            for (unsigned k = 0; k < 3; k++) {
+                ridge_shape s;
+                ridge_shape_straight(&s, hs[i], ws[j], as[k] * ws[j], 20.0f);
+                float h, w;
+                CHECK(ridge_measure(&s, &h, &w) == CORE_OK);
+                worst_h = fmax(worst_h, fabs(h / hs[i] - 1.0));
+                worst_w = fmax(worst_w, fabs(w / ws[j] - 1.0));
+                // Independently: crest and half-height crossings of the reference curve in double.
+                float cy[11], cz[11];
+                ridge_profile_controls(hs[i], ws[j], as[k] * ws[j], cy, cz);
+                double yl = 0, yr = 0, y, z, zmax = 0;
+                const int K = 20000;
+                double prev_y = 0, prev_z = 0;
+                for (int q = 0; q <= K; q++) {
+                    ref_curve(cy, cz, (double)q / K, &y, &z);
+                    double zs = z * (hs[i] > 0 ? 1 : -1), ps = prev_z * (hs[i] > 0 ? 1 : -1),
+                           half = fabs(hs[i]) / 2;
+                    if (fabs(z) > fabs(zmax)) zmax = z;
+                    if (q > 0 && ps < half && zs >= half) yl = prev_y + (half - ps) / (zs - ps) * (y - prev_y);
+                    if (q > 0 && ps >= half && zs < half) yr = prev_y + (ps - half) / (ps - zs) * (y - prev_y);
+                    prev_y = y;
+                    prev_z = z;
+                }
+                CHECK_NEAR(zmax, hs[i], 1e-5 * fabs(hs[i]));
+                CHECK_NEAR(yr - yl, ws[j], 1e-4 * ws[j]);
+            }
+    printf("  FWHM calibration: worst |w_measured / w - 1| = %.2e, worst |h_measured / h - 1| = %.2e\n",
+           worst_w, worst_h);
+    CHECK(worst_w < 1e-5); // the brief asks for 0.1%; the calibration is exact to float rounding
+    CHECK(worst_h < 1e-5);
+}
+
+static void measure_on_sampled_polyline(void) {
+    ridge_shape s;
+    ridge_shape_straight(&s, 2.0f, 2.7f, 10.0f, 20.0f);
+    CHECK(ridge_sample(&s, 1300, &T1) == CORE_OK);
+    unsigned n = T1.prof_n, jmax = 0;
+    for (unsigned j = 0; j < n; j++)
+        if (T1.prof_z[j] > T1.prof_z[jmax]) jmax = j;
+    double half = 1.0, yl = 0, yr = 0;
+    for (unsigned j = 1; j <= jmax; j++)
+        if (T1.prof_z[j - 1] < half && T1.prof_z[j] >= half)
+            yl = T1.prof_y[j - 1] + (half - T1.prof_z[j - 1]) / (T1.prof_z[j] - T1.prof_z[j - 1]) * (T1.prof_y[j] - T1.prof_y[j - 1]);
+    for (unsigned j = jmax + 1; j < n; j++)
+        if (T1.prof_z[j - 1] >= half && T1.prof_z[j] < half)
+            yr = T1.prof_y[j - 1] + (T1.prof_z[j - 1] - half) / (T1.prof_z[j - 1] - T1.prof_z[j]) * (T1.prof_y[j] - T1.prof_y[j - 1]);
+    CHECK_NEAR(T1.prof_z[jmax], 2.0, 2e-3); // polyline vertex near the crest
+    CHECK_NEAR(yr - yl, 2.7, 2e-3);
+}
+
+static void measure_foreign_controls(void) {
+    // An asymmetric bump on a raised base: base 0.5, crest found by refinement, FWHM from the
+    // reference curve.
+    const float cy[11] = {-6, -4, -3, -2.2f, -1.5f, -0.4f, 0.3f, 1.0f, 2.5f, 4, 6};
+    const float cz[11] = {0.5f, 0.5f, 0.5f, 0.9f, 2.0f, 3.1f, 2.2f, 1.2f, 0.5f, 0.5f, 0.5f};
+    float h, w;
+    CHECK(ridge_measure_controls(cy, cz, &h, &w) == CORE_OK);
+    double y, z, zmax = -1e9, tmax = 0;
+    const int K = 200000;
+    for (int q = 0; q <= K; q++) {
+        ref_curve(cy, cz, (double)q / K, &y, &z);
+        if (z > zmax) {
+            zmax = z;
+            tmax = (double)q / K;
+        }
+    }
+    double href = zmax - 0.5, level = 0.5 + href / 2, lo, hi, yl, yr;
+    lo = 0, hi = tmax;
+    for (int it = 0; it < 60; it++) {
+        double m = (lo + hi) / 2;
+        ref_curve(cy, cz, m, &y, &z);
+        if (z < level) lo = m; else hi = m;
+    }
+    ref_curve(cy, cz, lo, &yl, &z);
+    lo = tmax, hi = 1;
+    for (int it = 0; it < 60; it++) {
+        double m = (lo + hi) / 2;
+        ref_curve(cy, cz, m, &y, &z);
+        if (z >= level) lo = m; else hi = m;
+    }
+    ref_curve(cy, cz, lo, &yr, &z);
+    CHECK_NEAR(h, href, 1e-5);
+    CHECK_NEAR(w, yr - yl, 1e-5);
+    const float flat[11] = {0};
+    CHECK(ridge_measure_controls(cy, flat, &h, &w) == CORE_ERR_DEGENERATE);
+    // A monotone ramp never comes back down: no width.
+    const float ramp[11] = {0, 0, 0, 0.1f, 0.5f, 1, 1.5f, 2, 2, 2, 2};
+    CHECK(ridge_measure_controls(cy, ramp, &h, &w) == CORE_ERR_DEGENERATE);
+}
+
+static void profile_flat_outside_bump_and_symmetric(void) {
+    const float w = 2.7f, h = 2.0f, a = 10.0f;
+    float cy[11], cz[11];
+    ridge_profile_controls(h, w, a, cy, cz);
+    double y, z, y2, z2;
+    for (int q = 0; q <= 4000; q++) {
+        double t = q / 4000.0;
+        ref_curve(cy, cz, t, &y, &z);
+        ref_curve(cy, cz, 1.0 - t, &y2, &z2);
+        CHECK_NEAR(y, -y2, 1e-5);
+        CHECK_NEAR(z, z2, 1e-5);
+        CHECK(z >= -1e-7 && z <= h + 1e-5);
+        if (fabs(y) >= 1.031 * w) CHECK_NEAR(z, 0.0, 1e-7);
+    }
+    // Zero slope where it meets the base: z rises like the cube of the distance from the toe.
+    double toe = 1.0304661726 * w;
+    CHECK(ref_z_at(cy, cz, toe - 0.01) < 1e-5 * h);
+    CHECK(ref_z_at(cy, cz, toe - 0.3) > 1e-3 * h);
+    CHECK(ref_z_at(cy, cz, -a / 2 + 0.01) == 0.0);
+}
+
+static void area_sampling_uniform_and_total(void) {
+    const unsigned ms[] = {1300, 1297, 100, 1, 4096};
+    for (unsigned c = 0; c < sizeof ms / sizeof ms[0]; c++) {
+        ridge_shape s;
+        ridge_shape_straight(&s, 2.0f, 2.7f, 10.0f, 20.0f);
+        CHECK(ridge_sample(&s, ms[c], &T1) == CORE_OK);
+        CHECK(T1.m == ms[c]);
+        double sum = 0, wmin = 1e30, wmax = 0;
+        for (unsigned i = 0; i < T1.m; i++) {
+            sum += T1.weight[i];
+            wmin = fmin(wmin, T1.weight[i]);
+            wmax = fmax(wmax, T1.weight[i]);
+        }
+        double mean = sum / T1.m;
+        CHECK(wmax <= mean * 1.001 && wmin >= mean * 0.999); // straight ridge: +-0.1% (exact cells)
+        CHECK_NEAR(T1.area, sum, 1e-5 * sum);
+        float cy[11], cz[11];
+        ridge_profile_controls(2.0f, 2.7f, 10.0f, cy, cz);
+        double L = ref_arclength(cy, cz);
+        CHECK_NEAR(T1.area, L * 20.0, 2e-5 * L * 20.0);
+        CHECK_NEAR(T1.traj_len, 20.0, 2e-5 * 20.0);
+    }
+    // Equal arclength across: in a row of nk points, a stretch of profile of arclength A holds
+    // nk * A / prof_len points (+-1), whether it is a steep flank or a flat wing.
+    ridge_shape s;
+    ridge_shape_straight(&s, 3.0f, 2.0f, 8.0f, 20.0f);
+    CHECK(ridge_sample(&s, 1300, &T1) == CORE_OK);
+    float cy[11], cz[11];
+    ridge_profile_controls(3.0f, 2.0f, 8.0f, cy, cz);
+    unsigned nk = 1300 / T1.rows; // the first row holds floor(m / rows) points
+    // Stretches in t: left wing (t < 1/8), left flank (1/8 .. 1/2): their arclengths by chords.
+    double t_cut[3] = {0.0, 0.125, 0.5};
+    for (int part = 0; part < 2; part++) {
+        double A = 0, py, pz, y, z, ylo, yhi;
+        ref_curve(cy, cz, t_cut[part], &py, &pz);
+        ylo = py;
+        for (int q = 1; q <= 20000; q++) {
+            ref_curve(cy, cz, t_cut[part] + (t_cut[part + 1] - t_cut[part]) * q / 20000.0, &y, &z);
+            A += sqrt((y - py) * (y - py) + (z - pz) * (z - pz));
+            py = y;
+            pz = z;
+        }
+        yhi = py;
+        unsigned count = 0;
+        for (unsigned i = 0; i < nk; i++)
+            if (T1.y[i] >= ylo && T1.y[i] < yhi) count++;
+        double expect = nk * A / T1.prof_len;
+        printf("  row of %u: %s y in [%.2f, %.2f] arclength %.3f holds %u points, expected %.2f\n", nk,
+               part ? "flank" : "wing", ylo, yhi, A, count, expect);
+        CHECK(fabs(count - expect) <= 1.0);
+    }
+}
+
+static void points_lie_on_surface(void) {
+    const float hs[] = {2.0f, -1.0f};
+    for (unsigned c = 0; c < 2; c++) {
+        ridge_shape s;
+        ridge_shape_straight(&s, hs[c], 2.7f, 10.0f, 20.0f);
+        CHECK(ridge_sample(&s, 1300, &T1) == CORE_OK);
+        float cy[11], cz[11];
+        ridge_profile_controls(hs[c], 2.7f, 10.0f, cy, cz);
+        double worst = 0, worst_poly = 0;
+        for (unsigned i = 0; i < T1.m; i++) {
+            CHECK(T1.x[i] >= -10.0f - 1e-4f && T1.x[i] <= 10.0f + 1e-4f);
+            CHECK(T1.y[i] >= -5.0f - 1e-4f && T1.y[i] <= 5.0f + 1e-4f);
+            worst = fmax(worst, fabs(T1.z[i] - ref_z_at(cy, cz, T1.y[i])));
+            worst_poly = fmax(worst_poly, fabs(T1.z[i] - poly_z_at(T1.prof_y, T1.prof_z, T1.prof_n, T1.y[i])));
+        }
+        CHECK(worst < 1e-5);
+        CHECK(worst_poly < 2e-3);
+    }
+}
+
+static void straight_15_equals_8(void) {
+    ridge_shape s8, s15;
+    ridge_shape_straight(&s8, 2.0f, 2.7f, 10.0f, 20.0f);
+    CHECK(ridge_sample(&s8, 1300, &T1) == CORE_OK);
+    // The defaults written out explicitly: identical.
+    s15 = s8;
+    s15.c1[0] = -10.0f; s15.c1[1] = 0; s15.c1[2] = 0;
+    s15.c2[0] = 0; s15.c2[1] = 0; s15.c2[2] = 0;
+    s15.c3[0] = 10.0f; s15.c3[1] = 0; s15.c3[2] = 0;
+    CHECK(ridge_sample(&s15, 1300, &T2) == CORE_OK);
+    CHECK(memcmp(T1.x, T2.x, sizeof(float) * 1300) == 0 && memcmp(T1.z, T2.z, sizeof(float) * 1300) == 0);
+    // Collinear along 30 degrees in the base plane, c2 off the middle (40% of the way), shifted:
+    // the same surface rotated by 30 degrees about z and translated.
+    const double th = 30.0 * M_PI / 180.0, cx = 1.5, cyy = -2.0;
+    double ux = cos(th), uy = sin(th);
+    s15.c1[0] = cx - 10 * ux; s15.c1[1] = cyy - 10 * uy;
+    s15.c2[0] = cx - 2 * ux;  s15.c2[1] = cyy - 2 * uy;
+    s15.c3[0] = cx + 10 * ux; s15.c3[1] = cyy + 10 * uy;
+    CHECK(ridge_sample(&s15, 1300, &T2) == CORE_OK);
+    CHECK(T2.m == T1.m && T2.rows == T1.rows);
+    double worst = 0;
+    for (unsigned i = 0; i < 1300; i++) {
+        double X = cx + ux * T1.x[i] - uy * T1.y[i], Y = cyy + uy * T1.x[i] + ux * T1.y[i];
+        worst = fmax(worst, fabs(X - T2.x[i]) + fabs(Y - T2.y[i]) + fabs(T1.z[i] - T2.z[i]));
+    }
+    printf("  collinear 15-parameter vs rotated 8-parameter: worst |difference| = %.2e mm\n", worst);
+    CHECK(worst < 2e-3);
+    CHECK_NEAR(T2.area, T1.area, 1e-4 * T1.area);
+}
+
+static void bent_rows_perpendicular(void) {
+    ridge_shape s;
+    ridge_shape_straight(&s, 2.0f, 2.7f, 10.0f, 20.0f);
+    s.c2[1] = 2.0f; // bow in the base plane: end tangents at about 22 degrees to x
+    CHECK(ridge_sample(&s, 1300, &T1) == CORE_OK);
+    // Reference trajectory: Q(s) = (1-s)^2 c1 + 2 s (1-s) q + s^2 c3, q = 2 c2 - (c1 + c3) / 2.
+    double q[2] = {0.0, 4.0};
+    double worst = 0, worst_naive = 0;
+    unsigned rows = T1.rows;
+    for (unsigned k = 0; k < rows; k++) {
+        unsigned o = k * 1300 / rows, o1 = (k + 1) * 1300 / rows;
+        // Row centre: the sample nearest y_local = 0 (the middle of the row).
+        unsigned ic = o + (o1 - o) / 2;
+        // Closest trajectory point to it, and the tangent there.
+        double best = 1e9, sb = 0;
+        for (int j = 0; j <= 20000; j++) {
+            double sp = j / 20000.0, u = 1 - sp;
+            double X = u * u * -10 + 2 * sp * u * q[0] + sp * sp * 10, Y = 2 * sp * u * q[1];
+            double d = (X - T1.x[ic]) * (X - T1.x[ic]) + (Y - T1.y[ic]) * (Y - T1.y[ic]);
+            if (d < best) { best = d; sb = sp; }
+        }
+        double tx = 2 * (1 - sb) * (q[0] + 10) + 2 * sb * (10 - q[0]), ty = 2 * (1 - sb) * q[1] - 2 * sb * q[1];
+        double tl = sqrt(tx * tx + ty * ty);
+        tx /= tl; ty /= tl;
+        for (unsigned i = o; i < o1; i++) {
+            double dx = T1.x[i] - T1.x[ic], dy = T1.y[i] - T1.y[ic], dz = T1.z[i] - T1.z[ic];
+            double len = sqrt(dx * dx + dy * dy + dz * dz);
+            if (len < 1.0) continue;
+            worst = fmax(worst, fabs(dx * tx + dy * ty) / len);
+            worst_naive = fmax(worst_naive, fabs(dx) / len); // a row that stayed perpendicular to x
+        }
+    }
+    printf("  bent trajectory: worst |cos(row, tangent)| = %.2e (rows kept across x would give %.2f)\n",
+           worst, worst_naive);
+    CHECK(worst < 0.01);
+    CHECK(worst_naive > 0.2);
+    // Symmetric profile: the inner side's shrinkage cancels the outer side's growth, so the area
+    // is still profile length x trajectory length.
+    CHECK_NEAR(T1.area, T1.prof_len * T1.traj_len, 5e-3 * T1.area);
+    double sum = 0;
+    for (unsigned i = 0; i < T1.m; i++) sum += T1.weight[i];
+    CHECK_NEAR(sum, T1.area, 1e-5 * sum);
+    // Trajectory arclength of the quadratic, reference by fine chords.
+    double L = 0, px = -10, py = 0;
+    for (int j = 1; j <= 100000; j++) {
+        double sp = j / 100000.0, u = 1 - sp;
+        double X = u * u * -10 + sp * sp * 10, Y = 2 * sp * u * q[1];
+        L += sqrt((X - px) * (X - px) + (Y - py) * (Y - py));
+        px = X; py = Y;
+    }
+    CHECK_NEAR(T1.traj_len, L, 1e-5 * L);
+}
+
+static void dilation_semicircle_analytic(void) {
+    static float py[257], pz[257], oy[257], oz[257];
+    const double R = 1.0, r = 0.5;
+    unsigned n = 0;
+    py[n] = -5; pz[n++] = 0;
+    for (int j = 0; j <= 200; j++) { // semicircle from (-R, 0) over the top to (R, 0)
+        double ang = M_PI - M_PI * j / 200.0;
+        py[n] = (float)(R * cos(ang));
+        pz[n++] = (float)(R * sin(ang));
+    }
+    py[n] = 5; pz[n++] = 0;
+    unsigned no = 0;
+    CHECK(ridge_profile_dilate(py, pz, n, (float)r, 0, oy, oz, 257, &no) == CORE_OK);
+    CHECK(no >= 150 && no <= n);
+    CHECK(oy[0] == -5.0f && oy[no - 1] == 5.0f);
+    double worst = 0;
+    for (unsigned j = 0; j < no; j++) {
+        if (j) CHECK(oy[j] > oy[j - 1]);
+        double y = oy[j], ref = r;
+        if (fabs(y) < R + r) ref = fmax(r, sqrt((R + r) * (R + r) - y * y));
+        worst = fmax(worst, fabs(oz[j] - ref));
+    }
+    printf("  semicircle R=1 under a ball r=0.5: worst |envelope - analytic| = %.2e mm\n", worst);
+    CHECK(worst < 2e-4); // the 200-chord semicircle's sagitta is 3e-5
+    // Vertical probe: exactly r lower.
+    static float vy[257], vz[257];
+    unsigned nv = 0;
+    CHECK(ridge_profile_dilate(py, pz, n, (float)r, 1, vy, vz, 257, &nv) == CORE_OK);
+    CHECK(nv == no);
+    for (unsigned j = 0; j < nv; j++) {
+        CHECK(vy[j] == oy[j]);
+        CHECK_NEAR(vz[j], oz[j] - r, 1e-6);
+    }
+}
+
+static void dilated_template_matches_brute_envelope(void) {
+    struct { float h, w, r; } cs[] = {{2.0f, 2.7f, 0.5f}, {1.0f, 0.6f, 1.0f}, {-1.0f, 0.5f, 2.0f}, {-2.0f, 3.0f, 0.8f}};
+    for (unsigned c = 0; c < 4; c++) {
+        ridge_shape s;
+        float a = 4.0f * cs[c].w;
+        ridge_shape_straight(&s, cs[c].h, cs[c].w, a, 10.0f);
+        s.probe = RIDGE_PROBE_CENTRES;
+        s.tip_r = cs[c].r;
+        CHECK(ridge_sample(&s, 1300, &T1) == CORE_OK);
+        s.probe = RIDGE_PROBE_VERTICAL;
+        CHECK(ridge_sample(&s, 1300, &T2) == CORE_OK);
+        CHECK(T1.prof_n == T2.prof_n);
+        float cy[11], cz[11];
+        ridge_profile_controls(cs[c].h, cs[c].w, a, cy, cz);
+        // Brute-force envelope of the dense reference curve (+ flat continuation beyond the ends).
+        enum { K = 6000 };
+        static double ry[K + 1], rz[K + 1];
+        for (int q = 0; q <= K; q++) ref_curve(cy, cz, (double)q / K, &ry[q], &rz[q]);
+        double r = cs[c].r, worst = 0, worst_lower = 0;
+        for (unsigned j = 0; j < T1.prof_n; j++) {
+            double y = T1.prof_y[j], e = -1e9; // (beyond the ends the base's contribution equals the end vertex's)
+            for (int q = 0; q <= K; q++) {
+                double d = y - ry[q];
+                if (fabs(d) <= r) e = fmax(e, rz[q] + sqrt(r * r - d * d));
+            }
+            worst = fmax(worst, fabs(T1.prof_z[j] - e));
+            // Never below the profile + r; vertical mode exactly r lower.
+            worst_lower = fmax(worst_lower, (ref_z_at(cy, cz, y) + r) - T1.prof_z[j]);
+            CHECK(T2.prof_y[j] == T1.prof_y[j]);
+            CHECK_NEAR(T2.prof_z[j], T1.prof_z[j] - r, 1e-6 * (1 + r));
+            if (fabs(y) > 1.031 * cs[c].w + r) CHECK_NEAR(T1.prof_z[j], r, 1e-6); // flat base
+        }
+        printf("  h=%.1f w=%.1f r=%.1f: worst |envelope - brute force| = %.2e mm, profile+r above it by %.2e\n",
+               cs[c].h, cs[c].w, r, worst, worst_lower);
+        CHECK(worst < 2e-3 * fabs(cs[c].h));
+        CHECK(worst_lower < 1e-4);
+        // Samples lie on the dilated polyline, across the full width.
+        double wp = 0;
+        for (unsigned i = 0; i < T1.m; i++) wp = fmax(wp, fabs(T1.z[i] - poly_z_at(T1.prof_y, T1.prof_z, T1.prof_n, T1.y[i])));
+        CHECK(wp < 1e-4 * (1 + fabs(cs[c].h)));
+        CHECK(T1.prof_y[0] == -a / 2 && T1.prof_y[T1.prof_n - 1] == a / 2);
+        // The surface profile is measured undilated, whatever the probe.
+        float hm, wm;
+        CHECK(ridge_measure(&s, &hm, &wm) == CORE_OK);
+        CHECK_NEAR(hm, cs[c].h, 1e-5 * fabs(cs[c].h));
+        CHECK_NEAR(wm, cs[c].w, 1e-4 * cs[c].w);
+    }
+    // The narrow groove (w = 0.5) under a 2 mm ball: the ball cannot reach the bottom.
+    ridge_shape s;
+    ridge_shape_straight(&s, -1.0f, 0.5f, 2.0f, 10.0f);
+    s.probe = RIDGE_PROBE_CENTRES;
+    s.tip_r = 2.0f;
+    CHECK(ridge_sample(&s, 500, &T1) == CORE_OK);
+    float zmin = 1e9f;
+    for (unsigned j = 0; j < T1.prof_n; j++) zmin = fminf(zmin, T1.prof_z[j]);
+    CHECK(zmin > -1.0f + 2.0f + 0.5f);
+}
+
+static void bad_arguments(void) {
+    ridge_shape s, b;
+    ridge_shape_straight(&s, 2.0f, 2.7f, 10.0f, 20.0f);
+    CHECK(ridge_sample(NULL, 100, &T1) == CORE_ERR_ARG);
+    CHECK(ridge_sample(&s, 100, NULL) == CORE_ERR_ARG);
+    CHECK(ridge_sample(&s, 0, &T1) == CORE_ERR_ARG);
+    CHECK(ridge_sample(&s, TEMPLATE_POINTS_MAX + 1u, &T1) == CORE_ERR_CAPACITY);
+    CHECK(ridge_sample(&s, TEMPLATE_POINTS_MAX, &T1) == CORE_OK);
+    b = s; b.h = NAN; CHECK(ridge_sample(&b, 100, &T1) == CORE_ERR_NAN);
+    b = s; b.w = INFINITY; CHECK(ridge_sample(&b, 100, &T1) == CORE_ERR_NAN);
+    b = s; b.c3[2] = NAN; CHECK(ridge_sample(&b, 100, &T1) == CORE_ERR_NAN);
+    b = s; b.tip_r = NAN; CHECK(ridge_sample(&b, 100, &T1) == CORE_ERR_NAN);
+    b = s; b.w = 0.0f; CHECK(ridge_sample(&b, 100, &T1) == CORE_ERR_ARG);
+    b = s; b.w = -1.0f; CHECK(ridge_sample(&b, 100, &T1) == CORE_ERR_ARG);
+    b = s; b.a = 2.4f * b.w; CHECK(ridge_sample(&b, 100, &T1) == CORE_ERR_ARG);
+    b = s; b.a = 2.5f * b.w; CHECK(ridge_sample(&b, 100, &T1) == CORE_OK);
+    b = s; b.tip_r = -0.1f; CHECK(ridge_sample(&b, 100, &T1) == CORE_ERR_ARG);
+    b = s; b.probe = (ridge_probe)7; CHECK(ridge_sample(&b, 100, &T1) == CORE_ERR_ARG);
+    b = s; b.c2[0] = b.c1[0]; CHECK(ridge_sample(&b, 100, &T1) == CORE_ERR_ARG);           // c1 == c2
+    b = s; b.c3[0] = b.c1[0]; b.c2[0] = 1.0f; CHECK(ridge_sample(&b, 100, &T1) == CORE_ERR_ARG); // c1 == c3
+    b = s; b.c2[0] = 30.0f; CHECK(ridge_sample(&b, 100, &T1) == CORE_ERR_ARG);             // turns back: cusp
+    b = s; b.c1[0] = 0; b.c1[2] = -10; b.c3[0] = 0; b.c3[2] = 10;
+    CHECK(ridge_sample(&b, 100, &T1) == CORE_ERR_ARG); // runs along local z
+    b = s; b.h = 0.0f; CHECK(ridge_sample(&b, 100, &T1) == CORE_OK); // flat template is legal
+    float h, w;
+    CHECK(ridge_measure(&b, &h, &w) == CORE_ERR_DEGENERATE);
+    CHECK(ridge_measure(NULL, &h, &w) == CORE_ERR_ARG);
+    b = s; b.w = 0.0f; CHECK(ridge_measure(&b, &h, &w) == CORE_ERR_ARG);
+    b = s; b.h = NAN; CHECK(ridge_measure(&b, &h, &w) == CORE_ERR_NAN);
+    float py[3] = {0, 1, 0.5f}, pz[3] = {0, 0, 0}, oy[3], oz[3];
+    unsigned no;
+    CHECK(ridge_profile_dilate(py, pz, 3, 0.5f, 0, oy, oz, 3, &no) == CORE_ERR_ARG); // y decreases
+    py[2] = 2;
+    CHECK(ridge_profile_dilate(py, pz, 3, 0.5f, 0, oy, oz, 2, &no) == CORE_ERR_ARG); // out too small
+    CHECK(ridge_profile_dilate(py, pz, 3, -0.5f, 0, oy, oz, 3, &no) == CORE_ERR_ARG);
+    CHECK(ridge_profile_dilate(py, pz, 1, 0.5f, 0, oy, oz, 3, &no) == CORE_ERR_ARG);
+    CHECK(ridge_profile_dilate(py, pz, 3, NAN, 0, oy, oz, 3, &no) == CORE_ERR_NAN);
+    CHECK(ridge_profile_dilate(py, pz, 3, 0.5f, 0, oy, oz, 3, &no) == CORE_OK && no == 3);
+}
+
+// M(T(p), S) under a common rigid motion of template and scan: the congruence the fit relies on.
+static float scan_x[20000], scan_y[20000], scan_z[20000];
+static float tx_[TEMPLATE_POINTS_MAX], ty_[TEMPLATE_POINTS_MAX], tz_[TEMPLATE_POINTS_MAX];
+static bins_storage store;
+static void m_invariant_under_rigid_motion(void) {
+    ridge_shape s;
+    ridge_shape_straight(&s, 2.0f, 2.7f, 10.0f, 20.0f);
+    CHECK(ridge_sample(&s, 1300, &T1) == CORE_OK);
+    // Synthetic scan: a slightly different ridge (h 2.2, w 2.5) on a 0.25 mm grid, with noise.
+    ridge_shape truth;
+    ridge_shape_straight(&truth, 2.2f, 2.5f, 12.0f, 24.0f);
+    float cy[11], cz[11];
+    ridge_profile_controls(truth.h, truth.w, truth.a, cy, cz);
+    unsigned n = 0;
+    srand(5);
+    for (int i = 0; i < 96; i++)
+        for (int j = 0; j < 48 && n < 20000; j++) {
+            double x = -12 + i * 0.25, y = -6 + j * 0.25;
+            scan_x[n] = (float)x;
+            scan_y[n] = (float)y;
+            scan_z[n] = (float)(ref_z_at(cy, cz, y) + (rand() % 1001 - 500) * 1e-5);
+            n++;
+        }
+    static float sx[20000], sy[20000], sz[20000];
+    memcpy(sx, scan_x, sizeof sx); memcpy(sy, scan_y, sizeof sy); memcpy(sz, scan_z, sizeof sz);
+    bins b;
+    CHECK(bins_build(&b, sx, sy, sz, n, store.cell_start, store.cursor, BINS_CELLS_MAX, 0.0f) == CORE_OK);
+    dist_query q = {T1.x, T1.y, T1.z, T1.weight, T1.m, INFINITY, NULL, 0.0f, NULL};
+    dist_stats d0, d1;
+    CHECK(dist_template_to_scan(&b, &q, &d0) == CORE_OK);
+    // Move both by the same rigid motion (the template by geom_apply, as the fit does).
+    pose p;
+    geom_rotation_xyz(0.4f, -0.7f, 2.1f, p.R);
+    p.t[0] = 130.0f; p.t[1] = -45.0f; p.t[2] = 12.5f;
+    memcpy(sx, scan_x, sizeof sx); memcpy(sy, scan_y, sizeof sy); memcpy(sz, scan_z, sizeof sz);
+    geom_apply(&p, sx, sy, sz, n, sx, sy, sz);
+    geom_apply(&p, T1.x, T1.y, T1.z, T1.m, tx_, ty_, tz_);
+    CHECK(bins_build(&b, sx, sy, sz, n, store.cell_start, store.cursor, BINS_CELLS_MAX, 0.0f) == CORE_OK);
+    dist_query q1 = {tx_, ty_, tz_, T1.weight, T1.m, INFINITY, NULL, 0.0f, NULL};
+    CHECK(dist_template_to_scan(&b, &q1, &d1) == CORE_OK);
+    printf("  M before %.6f, after the motion %.6f (H %.5f / %.5f)\n", d0.M, d1.M, d0.H, d1.H);
+    CHECK(d0.M > 0.01f); // the shapes differ: M is not trivially 0
+    CHECK_NEAR(d1.M, d0.M, 2e-5 + 1e-4 * d0.M);
+    CHECK_NEAR(d1.H, d0.H, 1e-4);
+}
+
+static void sampling_time(void) {
+    ridge_shape s;
+    ridge_shape_straight(&s, 2.0f, 2.7f, 10.0f, 20.0f);
+    double best = 1e9, best_dil = 1e9;
+    for (int rep = 0; rep < 20; rep++) {
+        double t0 = now_s();
+        for (int k = 0; k < 100; k++) {
+            s.h = 2.0f + 0.001f * k; // a new shape each time: no caching can help
+            ridge_sample(&s, 1300, &T1);
+        }
+        best = fmin(best, (now_s() - t0) / 100);
+    }
+    s.probe = RIDGE_PROBE_CENTRES;
+    s.tip_r = 0.5f;
+    for (int rep = 0; rep < 5; rep++) {
+        double t0 = now_s();
+        for (int k = 0; k < 20; k++) {
+            s.h = 2.0f + 0.001f * k;
+            ridge_sample(&s, 1300, &T1);
+        }
+        best_dil = fmin(best_dil, (now_s() - t0) / 20);
+    }
+    printf("  ridge_sample m=1300: %.1f us (surface), %.1f us (ball r=0.5 envelope)\n", best * 1e6, best_dil * 1e6);
+    CHECK(best < 100e-6);
+}
+
+int main(void) {
+    RUN(measure_equals_build);
+    RUN(measure_on_sampled_polyline);
+    RUN(measure_foreign_controls);
+    RUN(profile_flat_outside_bump_and_symmetric);
+    RUN(area_sampling_uniform_and_total);
+    RUN(points_lie_on_surface);
+    RUN(straight_15_equals_8);
+    RUN(bent_rows_perpendicular);
+    RUN(dilation_semicircle_analytic);
+    RUN(dilated_template_matches_brute_envelope);
+    RUN(bad_arguments);
+    RUN(m_invariant_under_rigid_motion);
+    RUN(sampling_time);
+    CHECK_EXIT();
+}
