@@ -148,25 +148,49 @@ static void traj_frame(const traj *tr, float v, row_frame *fr) {
     }
 }
 
+#define PROFILE_SPANS (RIDGE_PROFILE_CPS - 3u)
+
 // The swept profile as a polyline with its cumulative arclength; `exact` when it is the undilated
 // B-spline, whose vertices then also carry their curve parameter t (samples go back to the curve).
+// The curve itself is kept per span in power form (from the spans' Bezier points), so the ~500
+// evaluations a sample takes cost a Horner step each instead of a Cox-de Boor recurrence.
 typedef struct profile_line {
     float cy[RIDGE_PROFILE_CPS], cz[RIDGE_PROFILE_CPS];
+    float py[PROFILE_SPANS][SPLINE_ORDER], pz[PROFILE_SPANS][SPLINE_ORDER];
     float t[RIDGE_PROFILE_SAMPLES_MAX];
     float cum[RIDGE_PROFILE_SAMPLES_MAX];
     int exact;
 } profile_line;
 
-static void profile_point(const profile_line *pl, float t, float *y, float *z, float *dy, float *dz) {
-    float N[SPLINE_ORDER], dN[SPLINE_ORDER];
-    uint32_t f = spline_basis(RIDGE_PROFILE_CPS, t, N, dN);
-    *y = *z = *dy = *dz = 0.0f;
-    for (uint32_t r = 0u; r < SPLINE_ORDER; r++) {
-        *y += N[r] * pl->cy[f + r];
-        *z += N[r] * pl->cz[f + r];
-        *dy += dN[r] * pl->cy[f + r];
-        *dz += dN[r] * pl->cz[f + r];
+static void bezier_to_power(const float b[SPLINE_ORDER], float a[SPLINE_ORDER]) {
+    a[0] = b[0];
+    a[1] = 3.0f * (b[1] - b[0]);
+    a[2] = 3.0f * (b[2] - 2.0f * b[1] + b[0]);
+    a[3] = b[3] - 3.0f * b[2] + 3.0f * b[1] - b[0];
+}
+
+static void profile_line_init(profile_line *pl, const ridge_shape *s) {
+    ridge_profile_controls(s->h, s->w, s->a, pl->cy, pl->cz);
+    for (uint32_t k = 0u; k < PROFILE_SPANS; k++) {
+        float b[SPLINE_ORDER];
+        spline_span_bezier(pl->cy, RIDGE_PROFILE_CPS, k, b);
+        bezier_to_power(b, pl->py[k]);
+        spline_span_bezier(pl->cz, RIDGE_PROFILE_CPS, k, b);
+        bezier_to_power(b, pl->pz[k]);
     }
+}
+
+// Curve point and d/dt at t in [0, 1].
+static void profile_point(const profile_line *pl, float t, float *y, float *z, float *dy, float *dz) {
+    float u = fm_clampf(t, 0.0f, 1.0f) * (float)PROFILE_SPANS;
+    uint32_t k = (uint32_t)u;
+    if (k >= PROFILE_SPANS) k = PROFILE_SPANS - 1u;
+    u -= (float)k;
+    const float *a = pl->py[k], *b = pl->pz[k];
+    *y = ((a[3] * u + a[2]) * u + a[1]) * u + a[0];
+    *z = ((b[3] * u + b[2]) * u + b[1]) * u + b[0];
+    *dy = ((3.0f * a[3] * u + 2.0f * a[2]) * u + a[1]) * (float)PROFILE_SPANS;
+    *dz = ((3.0f * b[3] * u + 2.0f * b[2]) * u + b[1]) * (float)PROFILE_SPANS;
 }
 
 // Dense undilated polyline at equal arclength (RIDGE_PROFILE_SAMPLES_MAX vertices), placed from a
@@ -202,6 +226,11 @@ static void profile_polyline(profile_line *pl, ridge_template *t, float *fine) {
         pl->cum[j] = target;
         profile_point(pl, tt, &t->prof_y[j], &t->prof_z[j], &dy, &dz);
     }
+    // The clamped curve ends exactly on the end control points; the power form only to rounding.
+    t->prof_y[0] = pl->cy[0];
+    t->prof_z[0] = pl->cz[0];
+    t->prof_y[n - 1u] = pl->cy[RIDGE_PROFILE_CPS - 1u];
+    t->prof_z[n - 1u] = pl->cz[RIDGE_PROFILE_CPS - 1u];
     t->prof_n = n;
 }
 
@@ -269,7 +298,7 @@ core_err ridge_sample(const ridge_shape *s, uint32_t m, ridge_template *t) {
     if (e != CORE_OK) return e;
 
     profile_line pl;
-    ridge_profile_controls(s->h, s->w, s->a, pl.cy, pl.cz);
+    profile_line_init(&pl, s);
     profile_polyline(&pl, t, t->weight);
     pl.exact = 1;
     if (s->probe != RIDGE_PROBE_SURFACE && s->tip_r > 0.0f) {

@@ -84,3 +84,26 @@ void spline_uniform_basis(float u, float N[SPLINE_ORDER]) {
     N[2] = (-3.0f * u3 + 3.0f * u2 + 3.0f * u + 1.0f) / 6.0f;
     N[3] = u3 / 6.0f;
 }
+
+// Blossom f(t1, t2, t3) of span k's polynomial: three de Boor levels, level j using argument t_j.
+static float span_blossom(const float *c, uint32_t n, uint32_t k, const float targ[3]) {
+    const uint32_t s = k + 3u; // knot index of the span's left end
+    float d[SPLINE_ORDER] = {c[k], c[k + 1u], c[k + 2u], c[k + 3u]};
+    for (uint32_t lev = 1u; lev <= 3u; lev++) {
+        float x = targ[lev - 1u];
+        for (uint32_t j = 3u; j >= lev; j--) { // in place, from the top: d[j-1] still old
+            uint32_t i = s - 3u + j;           // control point index of d[j]
+            float lo = knot_units(n, i), hi = knot_units(n, i + 4u - lev);
+            float a = (x - lo) / (hi - lo);
+            d[j] = (1.0f - a) * d[j - 1u] + a * d[j];
+        }
+    }
+    return d[3];
+}
+
+void spline_span_bezier(const float *c, uint32_t n, uint32_t k, float b[SPLINE_ORDER]) {
+    CORE_ASSERT(n >= SPLINE_ORDER && k + 3u < n);
+    const float a = (float)k, e = (float)(k + 1u);
+    const float args[SPLINE_ORDER][3] = {{a, a, a}, {a, a, e}, {a, e, e}, {e, e, e}};
+    for (uint32_t r = 0u; r < SPLINE_ORDER; r++) b[r] = span_blossom(c, n, k, args[r]);
+}

@@ -26,6 +26,11 @@ uint32_t spline_basis(uint32_t n, float t, float N[SPLINE_ORDER], float dN[SPLIN
 float spline_eval(const float *c, uint32_t n, float t);
 float spline_deriv(const float *c, uint32_t n, float t);
 
+// Bezier control points b[0..3] of span k (0 <= k < n - 3, t in [k, k+1] / (n - 3)) by blossoming
+// (de Boor's algorithm with the span's end knots as arguments): on that span the curve is
+// sum_r B_r,3(u) b[r], u = t (n - 3) - k in [0, 1]. Convex combinations only: accurate to rounding.
+void spline_span_bezier(const float *c, uint32_t n, uint32_t k, float b[SPLINE_ORDER]);
+
 // The uniform (unclamped) cubic B-spline segment's blending functions at local u in [0, 1]:
 // (1-u)^3/6, (3u^3 - 6u^2 + 4)/6, (-3u^3 + 3u^2 + 3u + 1)/6, u^3/6. The interior spans of a clamped
 // uniform spline (away from its first and last three knots) are exactly this.

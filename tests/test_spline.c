@@ -142,7 +142,29 @@ static void derivative_by_finite_differences(void) {
     }
 }
 
+// Each span's Bezier points reproduce the curve on that span (Bernstein form vs spline_eval).
+static void span_bezier_matches_curve(void) {
+    srand(3);
+    for (unsigned a = 0; a < sizeof ns / sizeof ns[0]; a++) {
+        unsigned n = ns[a];
+        float c[32];
+        for (unsigned i = 0; i < n; i++) c[i] = (float)(rand() % 2001 - 1000) / 100.0f;
+        double worst = 0.0;
+        for (unsigned k = 0; k + 3 < n; k++) {
+            float b[4];
+            spline_span_bezier(c, n, k, b);
+            for (int j = 0; j <= 50; j++) {
+                double u = j / 50.0, v = 1 - u;
+                double bz = v * v * v * b[0] + 3 * u * v * v * b[1] + 3 * u * u * v * b[2] + u * u * u * b[3];
+                worst = fmax(worst, fabs(bz - spline_eval(c, n, (float)((k + u) / (n - 3)))));
+            }
+        }
+        CHECK(worst < 2e-5); // values up to 10: a few float ulps
+    }
+}
+
 int main(void) {
+    RUN(span_bezier_matches_curve);
     RUN(basis_matches_cox_de_boor);
     RUN(partition_of_unity);
     RUN(known_values);
