@@ -137,6 +137,7 @@ typedef struct fit_stage {
     float template_fraction;  // of cfg.m template points, (0, 1]
     float scan_fraction;      // of the footprint-guard subset, (0, 1] (AUTO's guard; 0 elsewhere = off)
     float step_scale;         // initial steps relative to the scan scale
+    float guard;              // weight of the footprint guard in the objective (times the strategy's)
     uint32_t evals_max;       // stage budget; running out forces the next stage
     float time_fraction;      // stage timeout as a fraction of cfg.time_us_max (0: none; none when
                               // the fit has no time budget); forces the next stage, as in the paper

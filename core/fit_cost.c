@@ -155,7 +155,7 @@ core_err fit_evaluate(fit_state *st, const float v[FIT_PARAMS_MAX], uint32_t m, 
     float c = mean;
     if (nsub > 0u && st->guard_weight > 0.0f) {
         uint32_t count;
-        c += st->guard_weight * footprint_term(st, &ps, t, v, nsub, &count);
+        c += st->guard_weight * st->stages[st->stage].guard * footprint_term(st, &ps, t, v, nsub, &count);
     }
     *M = mean;
     *cost = c;

@@ -5,7 +5,8 @@
 // the fit a time budget, so a stuck stage hands over to the next, as the paper's timeouts did.
 #include "fit_internal.h" // fit_stage, fit_strategy_stages
 
-#define STAGE(mask, tf, sf, scale, evals, tfrac) {(mask), (tf), (sf), (scale), (evals), (tfrac)}
+#define STAGE(mask, tf, sf, scale, evals, tfrac) {(mask), (tf), (sf), (scale), 1.0f, (evals), (tfrac)}
+#define STAGE_G(mask, tf, sf, scale, g, evals, tfrac) {(mask), (tf), (sf), (scale), (g), (evals), (tfrac)}
 #define M_POS (FIT_MASK_TRANS)
 #define M_ROT (FIT_MASK_ROT)
 #define M_BEND (FIT_BIT(FIT_C1Z) | FIT_BIT(FIT_C3Z))
@@ -34,14 +35,16 @@ static const fit_stage stages_d[] = {
     STAGE(FIT_MASK_PAPER, 0.25f, 0.25f, 0.5f, 3000u, 0.4f),
     STAGE(FIT_MASK_PAPER, 1.0f, 1.0f, 0.25f, 3000u, 0.6f),
 };
+// AUTO: the footprint term (a point-to-surface distance, free of M's point-spacing floor) weighs
+// more in the last two stages, where it sets h and w accurately.
 // AUTO: in-plane offset and yaw first (the trap of the paper), then height and tilt, then h and w,
 // then everything (with the bend that follows a curved base), on growing point counts.
 static const fit_stage stages_auto[] = {
     STAGE(FIT_BIT(FIT_TY) | FIT_BIT(FIT_RZ) | FIT_BIT(FIT_TZ), 0.1f, 0.25f, 1.0f, 400u, 0.1f),
     STAGE(FIT_BIT(FIT_TZ) | FIT_BIT(FIT_RX) | FIT_BIT(FIT_RY) | FIT_BIT(FIT_TY), 0.1f, 0.25f, 1.0f, 400u, 0.1f),
     STAGE(FIT_MASK_HW | FIT_BIT(FIT_TZ), 0.15f, 0.25f, 1.0f, 400u, 0.1f),
-    STAGE(FIT_MASK_PAPER | M_BEND, 0.25f, 0.5f, 0.5f, 1500u, 0.3f),
-    STAGE(FIT_MASK_PAPER | M_BEND, 1.0f, 1.0f, 0.1f, 1500u, 0.4f),
+    STAGE_G(FIT_MASK_PAPER | M_BEND, 0.25f, 0.5f, 0.5f, 4.0f, 1500u, 0.3f),
+    STAGE_G(FIT_MASK_PAPER | M_BEND, 1.0f, 1.0f, 0.1f, 4.0f, 1500u, 0.4f),
 };
 
 #define COUNT(a) ((uint32_t)(sizeof(a) / sizeof((a)[0])))
