@@ -137,7 +137,7 @@ static void c_groove(synth_spec *s) {
 static void c_twin(synth_spec *s) {
     generic(s);
     s->ridges = 2;
-    s->spacing = 7.0;
+    s->spacing = 8.0;
     s->side_h = 1.6;
     s->crop_half_across = 12.0;
 }
@@ -181,7 +181,7 @@ static const synth_case_def cases[] = {
     {"curved", "ridge on a dome of radius 120 mm", c_curved},
     {"dish", "gaussian ridge in a dish of radius 150 mm", c_dish},
     {"groove", "cosine groove, h -1.2, w 2.4", c_groove},
-    {"twin", "two parallel ridges 7 mm apart (main h 2.1, other 1.6)", c_twin},
+    {"twin", "two parallel ridges 8 mm apart (main h 2.1, other 1.6)", c_twin},
     {"partial", "region runs past the part's end: the ridge stops inside it", c_partial},
     {"probe", "narrow ridge (h 0.8, w 1.2) probed by a 0.75 mm ball, centres reported", c_probe},
     {"noisy", "CMM with 0.03 mm noise, 2 % outliers, 0.05 mm steps", c_noisy},

@@ -2,7 +2,8 @@
 // like): the table moves the part under a vertical needle in grid_step steps; the needle's ball tip of
 // radius r comes down until it touches, so it rests on the highest surface point within horizontal
 // distance r: centre height = max over q of q_z + sqrt(r^2 - d^2). That maximum is searched on the
-// analytic surface (217 samples on rings over the disc, then a pattern search to 1e-7 r), so flanks and
+// analytic surface (469 samples on 12 rings over the disc, then pattern searches to 1e-7 r from the best
+// sample and from the best of each of the 4 outer rings), so flanks and
 // fillets narrower than the ball are filtered as a real tip would. The reading is reported per
 // synth_output, then gets gaussian noise in z, outliers and the 0.05 mm step quantisation.
 #include <math.h>   // sqrt, floor, ceil, fabs, cos, sin
@@ -10,7 +11,8 @@
 #include "synth_model.h" // synth_model, synth_vertical_hit
 
 #define PI 3.14159265358979323846
-#define BALL_RINGS 8          // coarse rings over the contact disc (spacing r/8)
+#define BALL_RINGS 12         // coarse rings over the contact disc (spacing r/12)
+#define BALL_RIM_STARTS 4     // outer rings whose best sample also starts a refinement
 #define BALL_REFINE_MAX 400   // pattern-search iterations at most
 #define BALL_STEP_MIN 1e-7    // relative to r: where the pattern search stops
 
@@ -41,30 +43,13 @@ static int ball_try(const synth_model *m, double cx, double cy, double r, double
     return 1;
 }
 
-// The resting ball over (cx, cy): 1 with its centre height and contact point, 0 when it touches nothing.
-static int ball_rest(const synth_model *m, double cx, double cy, double r, double *zc, double c[3]) {
-    double best = -1e300, bx = cx, by = cy, bz = 0.0, zcand, zs;
-    int found = 0;
-    for (int i = 0; i <= BALL_RINGS; i++) {
-        int cnt = i == 0 ? 1 : 6 * i;
-        double rho = r * (double)i / BALL_RINGS;
-        for (int k = 0; k < cnt; k++) {
-            double ang = ((double)k + 0.5 * (double)(i & 1)) * 2.0 * PI / (double)cnt;
-            double px = cx + rho * cos(ang), py = cy + rho * sin(ang);
-            if (ball_try(m, cx, cy, r, px, py, &zcand, &zs) && zcand > best) {
-                best = zcand;
-                bx = px;
-                by = py;
-                bz = zs;
-                found = 1;
-            }
-        }
-    }
-    if (!found) return 0;
+// Pattern search from (bx, by) for the highest centre over the disc; updates best and the contact.
+static void ball_refine(const synth_model *m, double cx, double cy, double r, double bx, double by, double val,
+                        double bz, double *best, double c[3]) {
     static const double dirs[8][2] = {{1, 0}, {-1, 0}, {0, 1}, {0, -1},
                                       {0.7071067811865476, 0.7071067811865476}, {-0.7071067811865476, 0.7071067811865476},
                                       {0.7071067811865476, -0.7071067811865476}, {-0.7071067811865476, -0.7071067811865476}};
-    double step = r / BALL_RINGS;
+    double step = r / BALL_RINGS, zcand, zs;
     for (int it = 0; it < BALL_REFINE_MAX && step > r * BALL_STEP_MIN; it++) {
         int moved = 0;
         for (int k = 0; k < 8; k++) {
@@ -74,8 +59,8 @@ static int ball_rest(const synth_model *m, double cx, double cy, double r, doubl
                 px = cx + dx * r / d;
                 py = cy + dy * r / d;
             }
-            if (ball_try(m, cx, cy, r, px, py, &zcand, &zs) && zcand > best) {
-                best = zcand;
+            if (ball_try(m, cx, cy, r, px, py, &zcand, &zs) && zcand > val) {
+                val = zcand;
                 bx = px;
                 by = py;
                 bz = zs;
@@ -84,10 +69,50 @@ static int ball_rest(const synth_model *m, double cx, double cy, double r, doubl
         }
         if (!moved) step *= 0.5;
     }
+    if (val > *best) {
+        *best = val;
+        c[0] = bx;
+        c[1] = by;
+        c[2] = bz;
+    }
+}
+
+// The resting ball over (cx, cy): 1 with its centre height and contact point, 0 when it touches nothing.
+// A contact on a steep flank is a narrow peak of the objective near the disc's rim (offset r sin(slope)),
+// which the overall best sample can miss, so the best sample of each outer ring is refined as well.
+static int ball_rest(const synth_model *m, double cx, double cy, double r, double *zc, double c[3]) {
+    double ring_val[BALL_RINGS + 1], ring_x[BALL_RINGS + 1], ring_y[BALL_RINGS + 1], ring_z[BALL_RINGS + 1];
+    double zcand, zs;
+    int found = 0;
+    for (int i = 0; i <= BALL_RINGS; i++) {
+        int cnt = i == 0 ? 1 : 6 * i;
+        double rho = r * (double)i / BALL_RINGS;
+        ring_val[i] = -1e300;
+        for (int k = 0; k < cnt; k++) {
+            double ang = ((double)k + 0.5 * (double)(i & 1)) * 2.0 * PI / (double)cnt;
+            double px = cx + rho * cos(ang), py = cy + rho * sin(ang);
+            if (ball_try(m, cx, cy, r, px, py, &zcand, &zs) && zcand > ring_val[i]) {
+                ring_val[i] = zcand;
+                ring_x[i] = px;
+                ring_y[i] = py;
+                ring_z[i] = zs;
+                found = 1;
+            }
+        }
+    }
+    if (!found) return 0;
+    double best = -1e300;
+    c[0] = cx;
+    c[1] = cy;
+    c[2] = 0.0;
+    int gi = -1;
+    for (int i = 0; i <= BALL_RINGS; i++)
+        if (ring_val[i] > -1e300 && (gi < 0 || ring_val[i] > ring_val[gi])) gi = i;
+    ball_refine(m, cx, cy, r, ring_x[gi], ring_y[gi], ring_val[gi], ring_z[gi], &best, c);
+    for (int i = BALL_RINGS - BALL_RIM_STARTS + 1; i <= BALL_RINGS; i++)
+        if (i != gi && ring_val[i] > -1e300)
+            ball_refine(m, cx, cy, r, ring_x[i], ring_y[i], ring_val[i], ring_z[i], &best, c);
     *zc = best;
-    c[0] = bx;
-    c[1] = by;
-    c[2] = bz;
     return 1;
 }
 
