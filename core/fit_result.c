@@ -5,10 +5,11 @@
 // Uncertainty of h and w: treat the template-to-scan distances as residuals r_i with variance
 // sigma^2 ~ rms^2 = R(p) = mean r_i^2. Near the optimum R(p) ~ R0 + R''/2 (p - p0)^2, and for least
 // squares over N independent residuals Var(p) = 2 sigma^2 / (N R''). R'' comes from central second
-// differences of R at +-delta (delta = 2% of the value); N is the number of independent samples, the
+// differences of R at +-delta (delta = 5% or 10% of the value); N is the number of independent samples, the
 // smaller of the template points and the scan points under the template. This is the 1-D (other
 // parameters held) estimate: it ignores correlations, so it is a lower bound, but it scales correctly
-// with noise (rms) and with point count. Undetermined (R'' <= 0): sigma = |value|.
+// with noise (rms) and with point count. Steps of 5%, then 10%; undetermined (R'' <= 0 at both):
+// sigma = |value| is reported.
 #include "dist.h"         // dist_template_to_scan
 #include "fit_internal.h" // fit_finalise
 #include "fmath.h"        // fm_sqrtf, fm_absf
@@ -47,19 +48,23 @@ static core_err rms2_at(fit_state *st, const float v[FIT_PARAMS_MAX], uint32_t m
     return CORE_OK;
 }
 
+// Returns -1 when the curvature is not positive at 5% or 10% steps (undetermined).
 static float sigma_of(fit_state *st, float v[FIT_PARAMS_MAX], uint32_t p, float R0, float n_eff, core_err *e) {
     float x0 = v[p];
-    float d = fm_maxf(0.02f * fm_absf(x0), st->base_tol[p] * 4.0f);
-    float Rp, Rm;
-    v[p] = x0 + d;
-    *e = rms2_at(st, v, st->m_full, &Rp);
-    v[p] = x0 - d;
-    if (*e == CORE_OK) *e = rms2_at(st, v, st->m_full, &Rm);
-    v[p] = x0;
-    if (*e != CORE_OK || Rp < 0.0f || Rm < 0.0f) return fm_absf(x0);
-    float curv = (Rp - 2.0f * R0 + Rm) / (d * d);
-    if (!(curv > 0.0f)) return fm_absf(x0);
-    return fm_sqrtf(2.0f * R0 / (n_eff * curv));
+    for (uint32_t attempt = 0; attempt < 2u; attempt++) {
+        float d = fm_maxf((attempt ? 0.1f : 0.05f) * fm_absf(x0), st->base_tol[p] * 4.0f);
+        float Rp, Rm;
+        v[p] = x0 + d;
+        *e = rms2_at(st, v, st->m_full, &Rp);
+        v[p] = x0 - d;
+        if (*e == CORE_OK) *e = rms2_at(st, v, st->m_full, &Rm);
+        v[p] = x0;
+        if (*e != CORE_OK) return -1.0f;
+        if (Rp < 0.0f || Rm < 0.0f) continue;
+        float curv = (Rp - 2.0f * R0 + Rm) / (d * d);
+        if (curv > 0.0f) return fm_sqrtf(2.0f * R0 / (n_eff * curv));
+    }
+    return -1.0f;
 }
 
 core_err fit_finalise(fit_state *st) {
@@ -114,9 +119,10 @@ core_err fit_finalise(fit_state *st) {
     if (n_eff < 1.0f) n_eff = 1.0f;
     core_err se = CORE_OK;
     float sh = sigma_of(st, v, FIT_H, R0, n_eff, &se);
-    if (se == CORE_OK) r->h_sigma = sh * (v[FIT_H] != 0.0f ? fm_absf(hm / v[FIT_H]) : 1.0f);
+    bool h_determined = se == CORE_OK && sh >= 0.0f;
+    r->h_sigma = h_determined ? sh * (v[FIT_H] != 0.0f ? fm_absf(hm / v[FIT_H]) : 1.0f) : fm_absf(hm);
     float sw = sigma_of(st, v, FIT_W, R0, n_eff, &se);
-    if (se == CORE_OK) r->w_sigma = sw * (v[FIT_W] != 0.0f ? wm / v[FIT_W] : 1.0f);
+    r->w_sigma = (se == CORE_OK && sw >= 0.0f) ? sw * (v[FIT_W] != 0.0f ? wm / v[FIT_W] : 1.0f) : wm;
     r->h = hm, r->w = wm;
     r->evaluations = st->evals;
     uint64_t n = st->cfg.now_us ? st->cfg.now_us(st->cfg.clock_ctx) : 0u;
@@ -125,7 +131,8 @@ core_err fit_finalise(fit_state *st) {
     r->spacing = st->spacing;
     r->candidates = st->cand_n;
     if (me != CORE_OK) return CORE_ERR_NO_RIDGE;
-    float floor_h = fm_maxf(FIT_NOISE_K_FIT * st->noise_sigma, FIT_SIGMA_K * r->h_sigma);
+    // An undetermined sigma (flat objective in h at the optimum) alone does not make it no ridge.
+    float floor_h = fm_maxf(FIT_NOISE_K_FIT * st->noise_sigma, h_determined ? FIT_SIGMA_K * r->h_sigma : 0.0f);
     if (fm_absf(hm) <= floor_h) return CORE_ERR_NO_RIDGE;
     return CORE_OK;
 }
