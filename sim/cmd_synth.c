@@ -302,7 +302,7 @@ int cmd_synth(int argc, char **argv) {
     }
     char err[600];
     if (synth_validate(&s, err, sizeof err)) {
-        fprintf(stderr, "ridgefit synth: %s\n", err);
+        fprintf(stderr, "ridgefit %s\n", err);
         return 2;
     }
     size_t cap = synth_points_max(&s), n = 0;
@@ -314,7 +314,7 @@ int cmd_synth(int argc, char **argv) {
     synth_truth t;
     int rc = synth_generate(&s, buf, buf + cap, buf + 2 * cap, NULL, cap, &n, &t, err, sizeof err);
     if (rc) {
-        fprintf(stderr, "ridgefit synth: %s\n", err);
+        fprintf(stderr, "ridgefit %s\n", err);
         free(buf);
         return 2;
     }
