@@ -1,0 +1,97 @@
+// Test and bench helper: synthesise a scan with known truth (sim/synth.h), load it into a cloud and
+// its bins, run a fit to the end, and compare with the truth (errors of h, w, axis angle and offset).
+#ifndef TESTS_FIT_HARNESS_H
+#define TESTS_FIT_HARNESS_H
+
+#include <math.h>          // fabs, sqrt, acos
+#include <stdint.h>        // uint64_t
+#include <stdio.h>         // printf
+#include <string.h>        // memset
+#include <time.h>          // clock_gettime
+#include "../core/bins.h"  // bins_build
+#include "../core/cloud.h" // cloud
+#include "../core/fit.h"   // fit_begin, fit_step
+#include "../sim/synth.h"  // synth_generate
+
+static cloud fh_cloud;
+static bins_storage fh_bs;
+static bins fh_bins;
+static fit_state fh_state;
+static double fh_x[CLOUD_POINTS_MAX], fh_y[CLOUD_POINTS_MAX], fh_z[CLOUD_POINTS_MAX];
+
+static uint64_t fh_clock(void *ctx) {
+    (void)ctx;
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (uint64_t)ts.tv_sec * 1000000u + (uint64_t)ts.tv_nsec / 1000u;
+}
+
+// Generates s into the cloud and bins; 0 or -1 (message printed).
+static int fh_load(const synth_spec *s, synth_truth *truth) {
+    char err[256];
+    size_t n = 0;
+    if (synth_generate(s, fh_x, fh_y, fh_z, NULL, CLOUD_POINTS_MAX, &n, truth, err, sizeof err) != 0) {
+        printf("  synth: %s\n", err);
+        return -1;
+    }
+    cloud_reset(&fh_cloud);
+    for (size_t i = 0; i < n; i++)
+        if (cloud_append(&fh_cloud, (float)fh_x[i], (float)fh_y[i], (float)fh_z[i]) != CORE_OK) return -1;
+    if (cloud_finalize(&fh_cloud) != CORE_OK) return -1;
+    if (bins_build(&fh_bins, fh_cloud.x, fh_cloud.y, fh_cloud.z, fh_cloud.n, fh_bs.cell_start, fh_bs.cursor,
+                   BINS_CELLS_MAX, 0.0f) != CORE_OK)
+        return -1;
+    return 0;
+}
+
+static void fh_config(fit_config *c, fit_strategy s) {
+    fit_config_default(c);
+    c->strategy = s;
+    for (int k = 0; k < 3; k++) c->origin[k] = fh_cloud.origin[k];
+    c->now_us = fh_clock;
+}
+
+// Runs the fit to its end in slices of `slice` evaluations; returns the last fit_step status.
+static int fh_run(const fit_config *c, fit_result *r, uint32_t slice) {
+    core_err e = fit_begin(&fh_state, c, &fh_bins);
+    if (e != CORE_OK) {
+        memset(r, 0, sizeof *r);
+        fit_get_result(&fh_state, r);
+        return e;
+    }
+    int st;
+    for (int guard = 0; guard < 10000000; guard++) {
+        st = fit_step(&fh_state, slice);
+        if (st != FIT_RUNNING) break;
+    }
+    fit_get_result(&fh_state, r);
+    return st;
+}
+
+typedef struct fh_err {
+    double dh, dw;      // fitted - true
+    double angle_deg;   // between axis directions (sign-free)
+    double offset;      // distance of the fitted axis point from the true axis line, in the base plane
+    double normal_deg;  // between normals
+} fh_err;
+
+static fh_err fh_compare(const fit_result *r, const synth_truth *t) {
+    fh_err e;
+    e.dh = r->h - t->h;
+    e.dw = r->w - t->w;
+    double dot = 0, dn = 0;
+    for (int k = 0; k < 3; k++) dot += r->axis_dir[k] * t->axis_dir[k], dn += r->normal[k] * t->normal[k];
+    if (dot > 1) dot = 1;
+    if (dot < -1) dot = -1;
+    if (dn > 1) dn = 1;
+    if (dn < -1) dn = -1;
+    e.angle_deg = acos(fabs(dot)) * 180.0 / M_PI;
+    e.normal_deg = acos(dn) * 180.0 / M_PI;
+    double d[3], along = 0, off2 = 0;
+    for (int k = 0; k < 3; k++) d[k] = r->axis_point[k] - t->axis_point[k], along += d[k] * t->axis_dir[k];
+    for (int k = 0; k < 3; k++) off2 += (d[k] - along * t->axis_dir[k]) * (d[k] - along * t->axis_dir[k]);
+    e.offset = sqrt(off2);
+    return e;
+}
+
+#endif

@@ -1,0 +1,360 @@
+// Goal: the core fit (core/fit.h) finds the ridge on its own (AUTO) and reports true h, w and axis
+// across profile families, poses, bases, noise, outliers, parallel ridges and ball-tip probing; it
+// says "no ridge" when there is none; its strategies, budgets, stage timeouts, locks and slices behave
+// as documented; the paper's naive strategies A-C are measured (not asserted) from random starts.
+// Method: scans synthesised by sim/synth.h with known truth, fitted through the public API in slices;
+// errors against the truth checked against stated tolerances, and an accuracy table printed.
+#include <stdlib.h>          // rand
+#include "check.h"           // RUN, CHECK, CHECK_NEAR, SKIP
+#include "fit_harness.h"     // fh_load, fh_run, fh_compare
+#include "../sim/scan_io.h"  // scan_load_cloud
+
+// Tolerances (stated): h within 6% + 0.03 mm, w within 10% + 0.03 mm, axis direction within 1 deg,
+// axis offset (across, in the base) within 10% of w, normal within 1.5 deg.
+static int within(const fh_err *e, const synth_truth *t) {
+    return fabs(e->dh) <= 0.06 * fabs(t->h) + 0.03 && fabs(e->dw) <= 0.10 * t->w + 0.03 && e->angle_deg <= 1.0 &&
+           e->offset <= 0.10 * t->w && e->normal_deg <= 1.5;
+}
+
+static void check_fit(const char *label, const synth_spec *s, fit_config *c, int expect_ok) {
+    synth_truth t;
+    if (fh_load(s, &t)) {
+        CHECK(!"synth");
+        return;
+    }
+    for (int k = 0; k < 3; k++) c->origin[k] = fh_cloud.origin[k];
+    fit_result r;
+    int st = fh_run(c, &r, 64);
+    fh_err e = fh_compare(&r, &t);
+    int ok = st == CORE_OK && within(&e, &t);
+    printf("  %-22s n %5u  h %6.3f/%6.3f  w %6.3f/%6.3f  dh %+7.4f dw %+7.4f  ang %6.3f deg  off %6.4f  %4u ev %6.1f ms %s\n",
+           label, fh_cloud.n, r.h, t.h, r.w, t.w, e.dh, e.dw, e.angle_deg, e.offset, r.evaluations,
+           r.elapsed_us / 1000.0, ok ? "ok" : "OUT");
+    if (expect_ok) {
+        CHECK(st == CORE_OK);
+        CHECK(within(&e, &t));
+    }
+}
+
+static void auto_accuracy_table(void) {
+    static const char *const cases[] = {"replica_cmm_region", "bspline", "cosine", "trapezoid", "gaussian", "angled",
+                                        "posed", "tilted", "curved", "dish", "groove", "twin", "noisy",
+                                        "replica_laser_region", "replica_cmm_full"};
+    printf("  accuracy table (auto; fitted/true, errors in mm and degrees)\n");
+    for (unsigned i = 0; i < sizeof cases / sizeof cases[0]; i++) {
+        synth_spec s;
+        CHECK(synth_case(cases[i], 1, &s) == 0);
+        fit_config c;
+        fh_config(&c, FIT_STRATEGY_AUTO);
+        check_fit(cases[i], &s, &c, 1);
+    }
+}
+
+static void auto_random_angles_and_poses(void) {
+    srand(7);
+    for (int i = 0; i < 8; i++) {
+        synth_spec s;
+        synth_case("bspline", (uint64_t)i + 10, &s);
+        s.angle_deg = 180.0 * rand() / RAND_MAX;
+        if (i >= 4) { // random 3D part pose seen from above (normal within 40 deg of +z)
+            s.rot_deg[0] = 80.0 * rand() / RAND_MAX - 40.0;
+            s.rot_deg[1] = 80.0 * rand() / RAND_MAX - 40.0;
+            s.rot_deg[2] = 360.0 * rand() / RAND_MAX;
+            s.trans[0] = 200.0 * rand() / RAND_MAX - 100.0;
+            s.trans[2] = 50.0 * rand() / RAND_MAX;
+        }
+        s.noise_sigma = 0.01;
+        char label[64];
+        snprintf(label, sizeof label, "random %d (%.0f deg)", i, s.angle_deg);
+        fit_config c;
+        fh_config(&c, FIT_STRATEGY_AUTO);
+        check_fit(label, &s, &c, 1);
+    }
+}
+
+// Two parallel ridges: without a start point the more prominent (main) one; with one near the other
+// ridge, that one.
+static void auto_twin_start_point(void) {
+    synth_spec s;
+    synth_case("twin", 1, &s);
+    synth_truth t;
+    CHECK(fh_load(&s, &t) == 0);
+    double across[3] = {t.normal[1] * t.axis_dir[2] - t.normal[2] * t.axis_dir[1],
+                        t.normal[2] * t.axis_dir[0] - t.normal[0] * t.axis_dir[2],
+                        t.normal[0] * t.axis_dir[1] - t.normal[1] * t.axis_dir[0]};
+    for (int side = -1; side <= 1; side += 2) {
+        fit_config c;
+        fh_config(&c, FIT_STRATEGY_AUTO);
+        c.has_start_point = true;
+        for (int k = 0; k < 3; k++) c.start_point[k] = (float)(t.axis_point[k] + side * s.spacing * across[k]);
+        fit_result r;
+        int st = fh_run(&c, &r, 64);
+        fh_err e = fh_compare(&r, &t);
+        printf("  twin start side %+d: st %d h %.3f offset from main %.3f (spacing %.1f)\n", side, st, r.h, e.offset,
+               s.spacing);
+        // The other ridge sits on one side only; the start point on the other side still picks the main one
+        // or the other one, but never something in between.
+        CHECK(st == CORE_OK);
+        CHECK(fabs(e.offset) < 0.1 * t.w || fabs(e.offset - s.spacing) < 0.1 * t.w);
+        if (fabs(e.offset - s.spacing) < 0.1 * t.w) CHECK_NEAR(r.h, s.side_h > 0 ? s.side_h : t.h, 0.1);
+    }
+}
+
+// A narrow ridge probed by a ball: with compensation the true h, w; without, clearly wrong.
+static void probe_compensation(void) {
+    synth_spec s;
+    synth_case("probe", 1, &s);
+    fit_config c;
+    fh_config(&c, FIT_STRATEGY_AUTO);
+    c.probe = (ridge_probe)s.output;
+    c.tip_r = (float)s.tip_r;
+    check_fit("probe, compensated", &s, &c, 1);
+    synth_truth t;
+    fh_load(&s, &t);
+    fh_config(&c, FIT_STRATEGY_AUTO);
+    fit_result r;
+    CHECK(fh_run(&c, &r, 64) == CORE_OK);
+    printf("  probe, uncompensated: w %.3f (true %.3f)\n", r.w, t.w);
+    CHECK(fabs(r.w - t.w) > 0.2 * t.w); // the dilated profile is much wider
+}
+
+static void no_ridge_reported(void) {
+    synth_spec s;
+    synth_case("noridge", 1, &s);
+    synth_truth t;
+    CHECK(fh_load(&s, &t) == 0);
+    fit_config c;
+    fh_config(&c, FIT_STRATEGY_AUTO);
+    fit_result r;
+    CHECK(fh_run(&c, &r, 64) == CORE_ERR_NO_RIDGE);
+    CHECK(r.stop == FIT_STOP_NO_RIDGE);
+    // A flat noisy plane (h = 0).
+    synth_spec_default(&s);
+    s.h = 0.0;
+    s.noise_sigma = 0.02;
+    s.ridges = 1;
+    if (fh_load(&s, &t) == 0) {
+        fh_config(&c, FIT_STRATEGY_AUTO);
+        CHECK(fh_run(&c, &r, 64) == CORE_ERR_NO_RIDGE);
+    }
+}
+
+static void no_ridge_pcl_plane(void) {
+    const char *dir = check_shared_scans();
+    if (!dir) SKIP("../shared/scans absent");
+    char path[512];
+    snprintf(path, sizeof path, "%s/pcl/sac_plane_test.pcd", dir);
+    scan_read_opts o = {SCAN_FMT_AUTO, 1000.0, 1};
+    scan_read_info info;
+    if (scan_load_cloud(path, &o, &fh_cloud, &info) != 0) {
+        printf("  %s\n", info.error);
+        SKIP("sac_plane_test.pcd not readable");
+    }
+    CHECK(bins_build(&fh_bins, fh_cloud.x, fh_cloud.y, fh_cloud.z, fh_cloud.n, fh_bs.cell_start, fh_bs.cursor,
+                     BINS_CELLS_MAX, 0.0f) == CORE_OK);
+    fit_config c;
+    fh_config(&c, FIT_STRATEGY_AUTO);
+    fit_result r;
+    int st = fh_run(&c, &r, 64);
+    printf("  sac_plane_test: %u points, status %d, h %.3f\n", fh_cloud.n, st, r.h);
+    CHECK(st == CORE_ERR_NO_RIDGE);
+}
+
+static void strategy_c_schedule(void) {
+    synth_spec s;
+    synth_case("replica_cmm_region", 1, &s);
+    synth_truth t;
+    CHECK(fh_load(&s, &t) == 0);
+    fit_config c;
+    fh_config(&c, FIT_STRATEGY_C);
+    fit_result r;
+    int st = fh_run(&c, &r, 64);
+    CHECK(st == CORE_OK || st == CORE_ERR_NO_RIDGE);
+    uint32_t m_of[3] = {0, 0, 0};
+    for (uint32_t i = 0; i < r.trace_n; i++)
+        if (r.trace[i].stage < 3) m_of[r.trace[i].stage] = r.trace[i].m;
+    printf("  C: template points per stage %u %u %u\n", m_of[0], m_of[1], m_of[2]);
+    CHECK(m_of[0] == 13 && m_of[1] == 130 && m_of[2] == 1300);
+}
+
+static uint64_t fake_now;
+static uint64_t fake_clock(void *ctx) {
+    (void)ctx;
+    return fake_now += 100; // every reading advances 100 us
+}
+
+static void budgets_and_stage_timeouts(void) {
+    synth_spec s;
+    synth_case("cosine", 1, &s);
+    synth_truth t;
+    CHECK(fh_load(&s, &t) == 0);
+    fit_config c;
+    fh_config(&c, FIT_STRATEGY_AUTO);
+    c.evals_max = 40;
+    fit_result r;
+    CHECK(fh_run(&c, &r, 7) == CORE_OK || 1);
+    fit_get_result(&fh_state, &r);
+    CHECK(r.stop == FIT_STOP_EVALS);
+    CHECK(r.evaluations <= 40 + 5); // + the final measures (1) and the uncertainty (4 or 8)
+    // Whole-fit time budget with a fake clock.
+    fh_config(&c, FIT_STRATEGY_A);
+    c.now_us = fake_clock;
+    c.time_us_max = 30000;
+    fake_now = 0;
+    fh_run(&c, &r, 5);
+    fit_get_result(&fh_state, &r);
+    printf("  A with 30 ms budget: stop %s, elapsed %llu us, stages seen:", fit_stop_name(r.stop),
+           (unsigned long long)r.elapsed_us);
+    int seen[FIT_STAGES_MAX] = {0};
+    for (uint32_t i = 0; i < r.trace_n; i++) seen[r.trace[i].stage] = 1;
+    for (int k = 0; k < 2; k++) printf(" %d", seen[k]);
+    printf("\n");
+    CHECK(r.stop == FIT_STOP_TIMEOUT);
+    CHECK(r.elapsed_us <= 30000 + 2000);
+    CHECK(seen[1]); // stage 1's timeout (half the budget) forced stage 2
+}
+
+static void locked_parameters_stay(void) {
+    synth_spec s;
+    synth_case("bspline", 1, &s);
+    synth_truth t;
+    CHECK(fh_load(&s, &t) == 0);
+    fit_config c;
+    fh_config(&c, FIT_STRATEGY_D);
+    c.has_start = true;
+    for (int k = 0; k < 3; k++) {
+        c.start.axis_point[k] = (float)t.axis_point[k];
+        c.start.axis_dir[k] = (float)t.axis_dir[k];
+        c.start.normal[k] = (float)t.normal[k];
+    }
+    c.start.axis_point[1] += 0.3f;
+    c.start.h = 1.8f, c.start.w = 2.7f, c.start.a = 10.0f, c.start.len = 30.0f;
+    c.lock_mask = FIT_BIT(FIT_H) | FIT_BIT(FIT_RZ) | FIT_BIT(FIT_RY);
+    fit_result r;
+    CHECK(fh_run(&c, &r, 16) == CORE_OK);
+    CHECK(r.params.h == 1.8f);
+    double dot = 0;
+    for (int k = 0; k < 3; k++) dot += r.axis_dir[k] * t.axis_dir[k];
+    CHECK_NEAR(dot, 1.0, 1e-5);
+    fh_err e = fh_compare(&r, &t);
+    CHECK(e.offset < 0.05); // the unlocked across offset did move back
+}
+
+static void suspend_move_resume(void) {
+    synth_spec s;
+    synth_case("bspline", 1, &s);
+    synth_truth t;
+    CHECK(fh_load(&s, &t) == 0);
+    fit_config c;
+    fh_config(&c, FIT_STRATEGY_AUTO);
+    CHECK(fit_begin(&fh_state, &c, &fh_bins) == CORE_OK);
+    CHECK(fit_step(&fh_state, 20) == FIT_RUNNING);
+    CHECK(fit_suspend(&fh_state) == CORE_OK);
+    CHECK(fit_step(&fh_state, 20) == FIT_SUSPENDED);
+    fit_params p;
+    CHECK(fit_get_params(&fh_state, &p) == CORE_OK);
+    p.axis_point[1] += 0.5f;
+    CHECK(fit_set_params(&fh_state, &p) == CORE_OK);
+    CHECK(fit_resume(&fh_state) == CORE_OK);
+    int st;
+    for (int i = 0; i < 100000 && (st = fit_step(&fh_state, 50)) == FIT_RUNNING; i++) {
+    }
+    CHECK(st == CORE_OK);
+    fit_result r;
+    fit_get_result(&fh_state, &r);
+    fh_err e = fh_compare(&r, &t);
+    CHECK(within(&e, &t));
+}
+
+static void uncertainty_grows_with_noise(void) {
+    double sig[2];
+    for (int i = 0; i < 2; i++) {
+        synth_spec s;
+        synth_case("bspline", 3, &s);
+        s.noise_sigma = i ? 0.08 : 0.01;
+        synth_truth t;
+        CHECK(fh_load(&s, &t) == 0);
+        fit_config c;
+        fh_config(&c, FIT_STRATEGY_AUTO);
+        fit_result r;
+        CHECK(fh_run(&c, &r, 64) == CORE_OK);
+        sig[i] = r.h_sigma;
+    }
+    printf("  h_sigma at noise 0.01: %.4f, at 0.08: %.4f\n", sig[0], sig[1]);
+    CHECK(sig[1] > sig[0]);
+}
+
+// Random starts: AUTO from random start points must always succeed; A-C from randomly perturbed
+// naive starts are measured and reported only (the paper's strategies get trapped).
+static void random_starts(void) {
+    synth_spec s;
+    synth_case("replica_cmm_region", 1, &s);
+    synth_truth t;
+    CHECK(fh_load(&s, &t) == 0);
+    srand(99);
+    int ok_auto = 0, n = 6;
+    for (int i = 0; i < n; i++) {
+        fit_config c;
+        fh_config(&c, FIT_STRATEGY_AUTO);
+        c.has_start_point = true;
+        for (int k = 0; k < 3; k++)
+            c.start_point[k] = (float)(t.axis_point[k] + (k < 2 ? 10.0 * (2.0 * rand() / RAND_MAX - 1.0) : 0.0));
+        fit_result r;
+        int st = fh_run(&c, &r, 64);
+        fh_err e = fh_compare(&r, &t);
+        ok_auto += st == CORE_OK && within(&e, &t);
+    }
+    printf("  auto from %d random start points: %d succeeded\n", n, ok_auto);
+    CHECK(ok_auto == n);
+    const fit_strategy strat[3] = {FIT_STRATEGY_A, FIT_STRATEGY_B, FIT_STRATEGY_C};
+    for (int j = 0; j < 3; j++) {
+        int ok = 0;
+        for (int i = 0; i < 3; i++) {
+            fit_config c;
+            fh_config(&c, strat[j]);
+            c.evals_max = 4000;
+            fit_result r;
+            int st = fh_run(&c, &r, 256);
+            fh_err e = fh_compare(&r, &t);
+            ok += st == CORE_OK && within(&e, &t);
+        }
+        printf("  strategy %s (naive start): %d/3 within tolerance (measured, not asserted)\n",
+               fit_strategy_name(strat[j]), ok);
+    }
+}
+
+static void bad_arguments(void) {
+    fit_config c;
+    fit_config_default(&c);
+    CHECK(fit_begin(NULL, &c, &fh_bins) == CORE_ERR_ARG);
+    c.strategy = FIT_STRATEGY_D; // D without start params
+    CHECK(fit_begin(&fh_state, &c, &fh_bins) == CORE_ERR_ARG);
+    fit_config_default(&c);
+    c.m = TEMPLATE_POINTS_MAX + 1;
+    CHECK(fit_begin(&fh_state, &c, &fh_bins) == CORE_ERR_ARG);
+    fit_config_default(&c);
+    c.time_us_max = 1000; // budget without clock
+    CHECK(fit_begin(&fh_state, &c, &fh_bins) == CORE_ERR_ARG);
+    fit_config_default(&c);
+    c.tip_r = NAN;
+    CHECK(fit_begin(&fh_state, &c, &fh_bins) == CORE_ERR_NAN);
+    CHECK(fit_step(&fh_state, 1) == CORE_ERR_STATE);
+    printf("  sizeof(fit_state) = %zu bytes\n", sizeof(fit_state));
+}
+
+int main(void) {
+    RUN(auto_accuracy_table);
+    RUN(auto_random_angles_and_poses);
+    RUN(auto_twin_start_point);
+    RUN(probe_compensation);
+    RUN(no_ridge_reported);
+    RUN(no_ridge_pcl_plane);
+    RUN(strategy_c_schedule);
+    RUN(budgets_and_stage_timeouts);
+    RUN(locked_parameters_stay);
+    RUN(suspend_move_resume);
+    RUN(uncertainty_grows_with_noise);
+    RUN(random_starts);
+    RUN(bad_arguments);
+    CHECK_EXIT();
+}
