@@ -5,7 +5,7 @@
 // top height, 1 % in from each end). The plane passes STRIPE_OFFSET_MM beside the axis, so the
 // stripes are tangent to a small circle instead of all crossing at one point. Each beam lights the first surface point it meets (so the far
 // side of a ridge gets no light and its samples bunch up on the lit flank). One camera, 250 mm away at
-// 50 deg elevation and 40 deg in azimuth from the laser, must see the lit point: points it cannot see
+// 40 deg elevation and 75 deg in azimuth from the laser, must see the lit point: points it cannot see
 // (behind a ridge or on a flank facing away) are missing (occlusion gaps). Seen points get gaussian
 // noise along the camera ray (triangulation depth error) and a fraction become outliers displaced
 // 0.5-4 mm along that ray (a wrong stripe peak). Points are reported in the table's frame, as the
