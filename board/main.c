@@ -1,7 +1,240 @@
-// PLACEHOLDER until the board issue lands.
-#include <stdio.h> // fprintf
+// ridge-board: the on-machine daemon. One single-threaded loop: select() over the Modbus server's
+// descriptors and the GPIO event descriptor, answer what is readable, then run one fit slice of about
+// [fit] slice_us when fitting (the loop then does not wait), so a request waits at most one slice.
+// Runs until SIGINT/SIGTERM, then drives every output safe and exits 0.
+//   ridge-board [--config FILE] [--listen HOST:PORT | --rtu DEVICE[,BAUD]] [--gpio none|sim:PATH|chip:NAME]
+//               [--unit ID] [--print-registers]
+#include <errno.h>             // EINTR
+#include <signal.h>            // sigaction
+#include <stdio.h>             // printf
+#include <stdlib.h>            // strtoul
+#include <string.h>            // strcmp
+#include <sys/select.h>        // select
+#include "../hal/clock.h"      // clock_now_us
+#include "../hal/gpio.h"       // gpio_open
+#include "../hal/log.h"        // log_info
+#include "../hal/modbus_srv.h" // modbus_srv_open_tcp
+#include "app.h"               // app_init
+#include "conf.h"              // conf_load
+#include "regmap.h"            // regmap_print_markdown
+#include "safe_state.h"        // safe_state_install
 
-int main(void) {
-    fprintf(stderr, "ridge-board: not built yet\n");
-    return 3;
+#define IDLE_WAIT_US 5000u // loop period when idle: heartbeat and debounce resolution
+
+static volatile sig_atomic_t stop_requested;
+
+static void on_stop(int sig) {
+    (void)sig;
+    stop_requested = 1;
+}
+
+static int usage(void) {
+    fprintf(stderr, "usage: ridge-board [--config FILE] [--listen HOST:PORT | --rtu DEVICE[,BAUD]]\n"
+                    "                   [--gpio none|sim:PATH|chip:NAME] [--unit ID] [--print-registers]\n");
+    return 2;
+}
+
+static int split_host_port(const char *s, char *host, size_t host_size, uint16_t *port) {
+    const char *colon = strrchr(s, ':');
+    if (!colon || (size_t)(colon - s) >= host_size)
+        return -1;
+    char *end;
+    unsigned long p = strtoul(colon + 1, &end, 10);
+    if (end == colon + 1 || *end || p > 65535u)
+        return -1;
+    memcpy(host, s, (size_t)(colon - s));
+    host[colon - s] = '\0';
+    *port = (uint16_t)p;
+    return 0;
+}
+
+static int gpio_setup(const board_conf *c, app_io *io) {
+    char err[256];
+    io->cycle_done.idx = io->ready.idx = io->busy.idx = io->pass.idx = io->fail.idx = -1;
+    if (gpio_open(c->gpio, err, sizeof err) != 0) {
+        log_error("%s", err);
+        return -1;
+    }
+    if (c->cycle_done.used &&
+        gpio_in_request(&io->cycle_done, "CYCLE_DONE", c->cycle_done.offset, c->cycle_done.active_low,
+                        c->debounce_us, err, sizeof err) != 0) {
+        log_error("%s", err);
+        return -1;
+    }
+    const struct { const conf_line *l; gpio_out *o; const char *name; } outs[] = {
+        {&c->ready, &io->ready, "READY"}, {&c->busy, &io->busy, "BUSY"},
+        {&c->pass, &io->pass, "PASS"}, {&c->fail, &io->fail, "FAIL"}};
+    for (unsigned i = 0; i < sizeof outs / sizeof outs[0]; i++) {
+        if (!outs[i].l->used)
+            continue;
+        if (gpio_out_request(outs[i].o, outs[i].name, outs[i].l->offset, outs[i].l->active_low, false, err,
+                             sizeof err) != 0) {
+            log_error("%s", err);
+            return -1;
+        }
+    }
+    return 0;
+}
+
+static int modbus_setup(const board_conf *c, modbus_srv *srv) {
+    static const modbus_srv_handler h = {app_read, app_write, app_rejected, NULL};
+    char err[256];
+    int rc;
+    if (c->rtu[0]) {
+        rc = modbus_srv_open_rtu(srv, c->rtu, c->baud, (uint8_t)c->unit, &h, err, sizeof err);
+        if (rc == 0) {
+            printf("ridge-board: serving Modbus RTU on %s at %u baud, unit %u\n", c->rtu, c->baud, c->unit);
+        }
+    } else {
+        char host[64];
+        uint16_t port;
+        if (split_host_port(c->listen, host, sizeof host, &port) != 0) {
+            log_error("bad listen address '%s' (want HOST:PORT, e.g. 127.0.0.1:1502)", c->listen);
+            return -1;
+        }
+        rc = modbus_srv_open_tcp(srv, host, port, &h, err, sizeof err);
+        if (rc == 0) {
+            srv->idle_ms = c->idle_s * 1000u;
+            printf("ridge-board: listening on %s:%u\n", host, srv->port);
+        }
+    }
+    if (rc != 0) {
+        log_error("%s", err);
+        return -1;
+    }
+    fflush(stdout);
+    return 0;
+}
+
+static int parse_args(int argc, char **argv, board_conf *c, bool *print_regs) {
+    char err[512];
+    for (int i = 1; i < argc; i++) { // --config first, so the other options override the file
+        if (strcmp(argv[i], "--config") == 0) {
+            if (i + 1 >= argc)
+                return usage();
+            if (conf_load(c, argv[i + 1], err, sizeof err) != 0) {
+                log_error("%s", err);
+                return 2;
+            }
+        }
+    }
+    for (int i = 1; i < argc; i++) {
+        const char *a = argv[i], *v = i + 1 < argc ? argv[i + 1] : NULL;
+        if (strcmp(a, "--print-registers") == 0) {
+            *print_regs = true;
+            continue;
+        }
+        if (!v)
+            return usage();
+        i++;
+        if (strcmp(a, "--config") == 0) {
+        } else if (strcmp(a, "--listen") == 0) {
+            snprintf(c->listen, sizeof c->listen, "%s", v);
+            c->rtu[0] = '\0';
+        } else if (strcmp(a, "--rtu") == 0) {
+            snprintf(c->rtu, sizeof c->rtu, "%s", v);
+            char *comma = strchr(c->rtu, ',');
+            if (comma) {
+                *comma = '\0';
+                char *end;
+                unsigned long b = strtoul(comma + 1, &end, 10);
+                if (end == comma + 1 || *end || b == 0 || b > 4000000u) {
+                    log_error("bad baud rate in --rtu %s", v);
+                    return 2;
+                }
+                c->baud = (uint32_t)b;
+            }
+        } else if (strcmp(a, "--gpio") == 0) {
+            snprintf(c->gpio, sizeof c->gpio, "%s", v);
+        } else if (strcmp(a, "--unit") == 0) {
+            c->unit = (uint32_t)strtoul(v, NULL, 10);
+            if (c->unit < 1 || c->unit > 247) {
+                log_error("--unit must be 1..247");
+                return 2;
+            }
+        } else {
+            log_error("unknown option %s", a);
+            return usage();
+        }
+    }
+    return 0;
+}
+
+static void run_loop(modbus_srv *srv, uint32_t slice_us) {
+    for (;;) { // ends only on a stop signal
+        if (stop_requested)
+            return;
+        fd_set set;
+        FD_ZERO(&set);
+        int max_fd = modbus_srv_fds(srv, &set, -1);
+        int gfd = gpio_event_fd();
+        if (gfd >= 0) {
+            FD_SET(gfd, &set);
+            if (gfd > max_fd)
+                max_fd = gfd;
+        }
+        uint32_t wait_us = app_fitting() ? 0u : IDLE_WAIT_US;
+        struct timeval tv = {.tv_sec = 0, .tv_usec = (suseconds_t)wait_us};
+        int rc = select(max_fd + 1, &set, NULL, NULL, &tv);
+        if (rc < 0) {
+            if (errno == EINTR)
+                continue;
+            log_error("select: %s", strerror(errno));
+            safe_state_fatal("main loop select failed");
+        }
+        if (rc == 0)
+            FD_ZERO(&set);
+        uint64_t now = clock_now_us();
+        modbus_srv_service(srv, &set, now);
+        if (gpio_service(now) != 0)
+            log_warn("gpio: reading input events failed");
+        app_step(clock_now_us(), slice_us);
+    }
+}
+
+int main(int argc, char **argv) {
+    board_conf c;
+    bool print_regs = false;
+    log_setup("ridge-board", LOG_LVL_INFO);
+    conf_default(&c);
+    int rc = parse_args(argc, argv, &c, &print_regs);
+    if (rc != 0)
+        return rc;
+    if (print_regs) {
+        regmap_print_markdown(stdout);
+        return 0;
+    }
+    safe_state_install();
+    struct sigaction sa;
+    memset(&sa, 0, sizeof sa);
+    sa.sa_handler = on_stop;
+    sigemptyset(&sa.sa_mask);
+    sigaction(SIGINT, &sa, NULL);
+    sigaction(SIGTERM, &sa, NULL);
+    signal(SIGPIPE, SIG_IGN); // a client vanishing mid-reply is an error return, not a death
+
+    app_io io;
+    if (gpio_setup(&c, &io) != 0) {
+        gpio_close();
+        return 3;
+    }
+    if (app_init(&c.defaults, &io, clock_now_us()) != 0) {
+        log_error("the default inspection parameters are invalid");
+        gpio_close();
+        return 3;
+    }
+    modbus_srv srv;
+    if (modbus_setup(&c, &srv) != 0) {
+        gpio_close();
+        return 3;
+    }
+    run_loop(&srv, c.slice_us);
+
+    gpio_close(); // outputs inactive first
+    modbus_srv_close(&srv);
+    uint32_t slices, slice_max, begin_max;
+    app_slice_stats(&slices, &slice_max, &begin_max);
+    log_info("stopped: outputs safe; %u fit slices, longest %u us, longest fit start %u us", slices, slice_max,
+             begin_max);
+    return 0;
 }

@@ -1,7 +1,309 @@
-// PLACEHOLDER until the board issue lands.
-#include <stdio.h> // fprintf
+// ridge-sim: the probe-controller simulator. Replays a recorded scan into a running ridge-board over
+// Modbus TCP or RTU, runs one inspection and prints the report (see ../shared/notes/contract.md):
+//   ridge-sim --connect HOST:PORT | --rtu DEVICE[,BAUD] SCAN [--json] [--rate PTS_PER_S]
+//             [--gpio-start PATH[:OFFSET]] [--unit ID] [--timeout-s S] [fit options as ridgefit fit]
+//             [board options: --h-tol LO,HI --w-tol LO,HI --M-max X --H-max X --guard-k K
+//              --h-bounds LO,HI --w-bounds LO,HI]
+// Hidden test options: --fault disconnect-after-batch=N | repeat-batch=N | gap-batch=N.
+// Exit: 0 pass, 1 fail, 2 indeterminate, 3 unreachable, 4 protocol error, 5 board refused or failed,
+// 6 bad options or unreadable scan.
+#include <stdio.h>          // fprintf
+#include <stdlib.h>         // strtod, realloc
+#include <string.h>         // strcmp
+#include "../core/fit.h"    // FIT_BIT, FIT_TX
+#include "report.h"         // report_print_error_json
+#include "ridge_sim.h"      // rsim_session
+#include "scan_io.h"        // scan_read
 
-int main(void) {
-    fprintf(stderr, "ridge-sim: not built yet\n");
-    return 3;
+typedef struct pts {
+    float *xyz;
+    uint32_t n, cap;
+} pts;
+
+static int sink(void *ctx, double x, double y, double z, const char **err) {
+    pts *p = ctx;
+    if (p->n == p->cap) {
+        if (p->cap >= (1u << 24)) {
+            *err = "more than 16777216 points";
+            return 1;
+        }
+        uint32_t cap = p->cap ? p->cap * 2u : 4096u;
+        float *nx = realloc(p->xyz, (size_t)cap * 3u * sizeof *nx);
+        if (!nx) {
+            *err = "out of memory";
+            return 1;
+        }
+        p->xyz = nx;
+        p->cap = cap;
+    }
+    p->xyz[3u * p->n] = (float)x;
+    p->xyz[3u * p->n + 1u] = (float)y;
+    p->xyz[3u * p->n + 2u] = (float)z;
+    p->n++;
+    return 0;
+}
+
+static int usage(void) {
+    fprintf(stderr,
+            "usage: ridge-sim --connect HOST:PORT | --rtu DEVICE[,BAUD] SCAN [--json] [--rate PTS_PER_S]\n"
+            "         [--gpio-start PATH[:OFFSET]] [--unit ID] [--timeout-s S]\n"
+            "         [--strategy auto|A|B|C|D] [--units mm|m] [--probe surface|centres|vertical] [--tip-r R]\n"
+            "         [--start X,Y,Z] [--m N] [--evals N] [--time-ms T] [--tol T] [--lock P,P,...]\n"
+            "         [--init-point X,Y,Z --init-dir X,Y,Z --init-normal X,Y,Z --init-h H --init-w W\n"
+            "          [--init-a A] [--init-len L]]\n"
+            "         [--h-nom H] [--h-tol T|LO,HI] [--w-nom W] [--w-tol T|LO,HI] [--M-max X] [--H-max X]\n"
+            "         [--guard-k K] [--h-bounds LO,HI] [--w-bounds LO,HI]\n");
+    return RSIM_USAGE;
+}
+
+static int parse_f(const char *s, float *v) {
+    char *end;
+    *v = strtof(s, &end);
+    return end == s || *end ? -1 : 0;
+}
+
+static int parse_u(const char *s, uint32_t *v) {
+    char *end;
+    unsigned long u = strtoul(s, &end, 10);
+    if (end == s || *end || s[0] == '-' || u > 0xFFFFFFFFul)
+        return -1;
+    *v = (uint32_t)u;
+    return 0;
+}
+
+// "A,B" -> two floats; "T" alone -> -T, T (a symmetric tolerance) when sym is set.
+static int parse_pair(const char *s, float *a, float *b, int sym) {
+    char *end;
+    *a = strtof(s, &end);
+    if (end == s)
+        return -1;
+    if (*end == '\0' && sym) {
+        *b = *a;
+        *a = -*a;
+        return 0;
+    }
+    if (*end != ',')
+        return -1;
+    const char *t = end + 1;
+    *b = strtof(t, &end);
+    return end == t || *end ? -1 : 0;
+}
+
+static int parse3(const char *s, float v[3]) {
+    char *end;
+    for (int k = 0; k < 3; k++) {
+        v[k] = strtof(s, &end);
+        if (end == s || (k < 2 && *end != ',') || (k == 2 && *end))
+            return -1;
+        s = end + (k < 2);
+    }
+    return 0;
+}
+
+static int parse_locks(const char *s, uint32_t *mask) {
+    static const char *const names[] = {"tx", "ty", "tz", "rx", "ry", "rz", "h", "w"};
+    *mask = 0;
+    while (*s) {
+        size_t len = strcspn(s, ",");
+        int found = 0;
+        for (unsigned i = 0; i < 8; i++)
+            if (strlen(names[i]) == len && strncmp(s, names[i], len) == 0) {
+                *mask |= FIT_BIT(i);
+                found = 1;
+            }
+        if (!found)
+            return -1;
+        s += len + (s[len] == ',');
+    }
+    return 0;
+}
+
+static int parse_fault(const char *s, rsim_faults *f) {
+    const char *eq = strchr(s, '=');
+    uint32_t v;
+    if (!eq || parse_u(eq + 1, &v) != 0 || v == 0)
+        return -1;
+    if (strncmp(s, "disconnect-after-batch=", 23) == 0)
+        f->disconnect_after_batch = v;
+    else if (strncmp(s, "repeat-batch=", 13) == 0)
+        f->repeat_batch = v;
+    else if (strncmp(s, "gap-batch=", 10) == 0)
+        f->gap_batch = v;
+    else
+        return -1;
+    return 0;
+}
+
+// One option with a value; returns 0, -1 bad value, -2 unknown option.
+static int option(rsim_opts *o, rsim_bus *bus, const char *a, const char *v) {
+    app_params *p = &o->p;
+    if (!strcmp(a, "--connect")) {
+        const char *colon = strrchr(v, ':');
+        uint32_t port;
+        if (!colon || (size_t)(colon - v) >= sizeof bus->host || parse_u(colon + 1, &port) || port > 65535)
+            return -1;
+        memcpy(bus->host, v, (size_t)(colon - v));
+        bus->host[colon - v] = '\0';
+        if (!strcmp(bus->host, "localhost"))
+            strcpy(bus->host, "127.0.0.1");
+        bus->port = (int)port;
+        bus->rtu = false;
+        return 0;
+    }
+    if (!strcmp(a, "--rtu")) {
+        snprintf(bus->device, sizeof bus->device, "%s", v);
+        char *comma = strchr(bus->device, ',');
+        bus->baud = 19200;
+        if (comma) {
+            uint32_t b;
+            *comma = '\0';
+            if (parse_u(comma + 1, &b) || b == 0)
+                return -1;
+            bus->baud = (int)b;
+        }
+        bus->rtu = true;
+        return 0;
+    }
+    if (!strcmp(a, "--rate")) return (o->rate = strtod(v, NULL)) > 0 ? 0 : -1;
+    if (!strcmp(a, "--timeout-s")) return (o->timeout_s = strtod(v, NULL)) > 0 ? 0 : -1;
+    if (!strcmp(a, "--unit")) {
+        uint32_t u;
+        if (parse_u(v, &u) || u < 1 || u > 247) return -1;
+        bus->unit = (int)u;
+        return 0;
+    }
+    if (!strcmp(a, "--gpio-start")) {
+        static char path[108];
+        snprintf(path, sizeof path, "%s", v);
+        char *colon = strrchr(path, ':');
+        if (colon) {
+            uint32_t off;
+            if (parse_u(colon + 1, &off)) return -1;
+            *colon = '\0';
+            o->gpio_offset = off;
+        }
+        o->gpio_start = path;
+        return 0;
+    }
+    if (!strcmp(a, "--fault")) return parse_fault(v, &o->faults);
+    if (!strcmp(a, "--units")) {
+        if (!strcmp(v, "mm")) o->scale = 1.0;
+        else if (!strcmp(v, "m")) o->scale = 1000.0;
+        else return -1;
+        return 0;
+    }
+    if (!strcmp(a, "--strategy")) {
+        static const char *const names[] = {"auto", "A", "B", "C", "D"};
+        for (uint16_t i = 0; i < 5; i++)
+            if (!strcmp(v, names[i])) { p->strategy = i; o->set |= RSIM_SET_STRATEGY; return 0; }
+        return -1;
+    }
+    if (!strcmp(a, "--probe")) {
+        static const char *const names[] = {"surface", "centres", "vertical"};
+        for (uint16_t i = 0; i < 3; i++)
+            if (!strcmp(v, names[i])) { p->probe = i; o->set |= RSIM_SET_PROBE; return 0; }
+        return -1;
+    }
+    struct { const char *name; float *dst; uint32_t bit; } fl[] = {
+        {"--tip-r", &p->tip_r, RSIM_SET_TIP_R}, {"--h-nom", &p->h_nom, RSIM_SET_H_NOM},
+        {"--w-nom", &p->w_nom, RSIM_SET_W_NOM}, {"--M-max", &p->M_max, RSIM_SET_M_MAX},
+        {"--H-max", &p->H_max, RSIM_SET_H_MAX}, {"--tol", &p->tol, RSIM_SET_TOL},
+        {"--guard-k", &p->guard_k, RSIM_SET_GUARD_K}, {"--init-h", &p->s_h, 0}, {"--init-w", &p->s_w, 0},
+        {"--init-a", &p->s_a, 0}, {"--init-len", &p->s_len, 0}};
+    for (unsigned i = 0; i < sizeof fl / sizeof fl[0]; i++) {
+        if (strcmp(a, fl[i].name) != 0) continue;
+        o->set |= fl[i].bit;
+        if (!fl[i].bit) p->flags |= PARAM_FLAG_START;
+        return parse_f(v, fl[i].dst);
+    }
+    struct { const char *name; uint32_t *dst; uint32_t bit; } ul[] = {
+        {"--m", &p->m, RSIM_SET_M}, {"--evals", &p->evals_max, RSIM_SET_EVALS}, {"--time-ms", &p->time_ms, RSIM_SET_TIME}};
+    for (unsigned i = 0; i < sizeof ul / sizeof ul[0]; i++) {
+        if (strcmp(a, ul[i].name) != 0) continue;
+        o->set |= ul[i].bit;
+        return parse_u(v, ul[i].dst);
+    }
+    if (!strcmp(a, "--h-tol")) return o->set |= RSIM_SET_H_TOL, parse_pair(v, &p->h_tol_lo, &p->h_tol_hi, 1);
+    if (!strcmp(a, "--w-tol")) return o->set |= RSIM_SET_W_TOL, parse_pair(v, &p->w_tol_lo, &p->w_tol_hi, 1);
+    if (!strcmp(a, "--h-bounds")) return o->set |= RSIM_SET_H_BOUNDS, parse_pair(v, &p->h_lo, &p->h_hi, 0);
+    if (!strcmp(a, "--w-bounds")) return o->set |= RSIM_SET_W_BOUNDS, parse_pair(v, &p->w_lo, &p->w_hi, 0);
+    if (!strcmp(a, "--start")) return o->set |= RSIM_SET_START_POINT, parse3(v, p->start_point);
+    if (!strcmp(a, "--init-point")) return p->flags |= PARAM_FLAG_START, parse3(v, p->axis_point);
+    if (!strcmp(a, "--init-dir")) return p->flags |= PARAM_FLAG_START, parse3(v, p->axis_dir);
+    if (!strcmp(a, "--init-normal")) return p->flags |= PARAM_FLAG_START, parse3(v, p->normal);
+    if (!strcmp(a, "--lock")) return parse_locks(v, &p->locks);
+    return -2;
+}
+
+static int fail(const rsim_opts *o, int status, const char *msg) {
+    if (o->json)
+        report_print_error_json(stdout, msg);
+    fprintf(stderr, "ridge-sim: %s\n", msg);
+    return status;
+}
+
+int main(int argc, char **argv) {
+    static rsim_opts o;
+    static rsim_bus bus;
+    static rsim_outcome out;
+    static pts scan;
+    char msg[640];
+    o.scale = 1.0;
+    o.timeout_s = 60.0;
+    bus.unit = 1;
+    params_default(&o.p);
+    bool have_link = false;
+    for (int i = 1; i < argc; i++)
+        if (!strcmp(argv[i], "--json"))
+            o.json = true;
+    for (int i = 1; i < argc; i++) {
+        const char *a = argv[i];
+        if (!strcmp(a, "--json"))
+            continue;
+        if (!strcmp(a, "--help") || !strcmp(a, "-h"))
+            return usage();
+        if (a[0] == '-' && a[1] == '-') {
+            if (i + 1 >= argc) {
+                snprintf(msg, sizeof msg, "%s needs a value", a);
+                return fail(&o, RSIM_USAGE, msg);
+            }
+            int rc = option(&o, &bus, a, argv[++i]);
+            if (rc == -2) {
+                snprintf(msg, sizeof msg, "unknown option '%s' (see ridge-sim --help)", a);
+                return fail(&o, RSIM_USAGE, msg);
+            }
+            if (rc != 0) {
+                snprintf(msg, sizeof msg, "%s '%s': invalid value", a, argv[i]);
+                return fail(&o, RSIM_USAGE, msg);
+            }
+            if (!strcmp(a, "--connect") || !strcmp(a, "--rtu"))
+                have_link = true;
+            continue;
+        }
+        if (o.scan)
+            return fail(&o, RSIM_USAGE, "more than one scan given");
+        o.scan = a;
+    }
+    if (!have_link || !o.scan) {
+        usage();
+        return fail(&o, RSIM_USAGE, !have_link ? "no board given (--connect HOST:PORT or --rtu DEVICE)" : "no scan given");
+    }
+    scan_read_opts ro = {SCAN_FMT_AUTO, o.scale, 1};
+    scan_read_info info;
+    if (scan_read(o.scan, &ro, sink, &scan, &info) != 0)
+        return fail(&o, RSIM_USAGE, info.error);
+    if (scan.n == 0) {
+        snprintf(msg, sizeof msg, "%s: no points", o.scan);
+        return fail(&o, RSIM_USAGE, msg);
+    }
+    if (rsim_bus_open(&bus) != 0)
+        return fail(&o, RSIM_UNREACHABLE, bus.err);
+    int rc = rsim_session(&bus, &o, scan.xyz, scan.n, &out);
+    if (rc == 0)
+        rc = rsim_report(&o, &bus, &out);
+    else if (o.json)
+        report_print_error_json(stdout, "no inspection: see the message on standard error");
+    rsim_bus_close(&bus);
+    free(scan.xyz);
+    return rc;
 }

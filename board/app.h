@@ -1,0 +1,44 @@
+// The board application: the register map's behaviour (commands with sequence numbers, the point
+// upload window, parameters, status, the latched result) and the fit, run in bounded slices from
+// the single main loop so Modbus is answered within a few milliseconds while fitting.
+// Single-threaded: every function runs on the main loop; nothing here blocks.
+#ifndef BOARD_APP_H
+#define BOARD_APP_H
+
+#include <stdbool.h>        // bool
+#include <stdint.h>         // uint16_t
+#include "../hal/gpio.h"    // gpio_in, gpio_out
+#include "params.h"         // app_params
+
+typedef struct app_io {
+    gpio_in cycle_done; // rising (debounced) edge starts a fit, like CMD START_FIT
+    gpio_out ready, busy, pass, fail;
+} app_io;
+
+// Resets everything: no points, no result, parameters = *defaults (must pass params_check; the
+// defaults are also what CMD_LOAD_DEFAULTS restores), io handles (idx -1 for unconnected lines).
+// @retval 0   ready
+// @retval -1  the defaults are invalid (a programming or config error; the caller reports it)
+int app_init(const app_params *defaults, const app_io *io, uint64_t now_us);
+
+// Modbus callbacks (see hal/modbus_srv.h): ctx is unused (pass NULL).
+// read:  MODBUS_SRV_OK, or 02 (unmapped, the point window, spanning blocks).
+// write: MODBUS_SRV_OK, 02 (unmapped, read-only, spanning, window not FC16 at its start), 03 (bad value,
+//        unknown command, batch rules, buffer full, no points), 06 (busy: fitting).
+// Every exception also sets ERROR_CODE / ERROR_DETAIL; nothing refused changes points, params or result.
+int app_read(void *ctx, int fc, uint16_t addr, uint16_t n, uint16_t *out);
+int app_write(void *ctx, int fc, uint16_t addr, uint16_t n, const uint16_t *values);
+void app_rejected(void *ctx, int fc, uint16_t addr, int exception);
+
+// One loop turn: heartbeat, the CYCLE_DONE input, outputs, and when fitting one slice of the fit of
+// about slice_us (the number of evaluations adapts to the measured cost).
+void app_step(uint64_t now_us, uint32_t slice_us);
+
+// True while a fit is pending or running (the loop then polls without waiting).
+bool app_fitting(void);
+
+// Statistics of the fit slices, for the log at exit: slices run, longest slice (us), and the time
+// of the longest non-sliceable part (fit_begin: grid build and initialisation).
+void app_slice_stats(uint32_t *slices, uint32_t *slice_us_max, uint32_t *begin_us_max);
+
+#endif

@@ -1,0 +1,100 @@
+// ridge-sim, the probe-controller simulator: the Modbus client side of the board's register map
+// (board/REGISTERS.md). Split into the bus (connect, reconnect, requests with clear messages), the
+// session (identity, clear, upload, params, start, poll, result) and the report.
+#ifndef SIM_RIDGE_SIM_H
+#define SIM_RIDGE_SIM_H
+
+#include <stdbool.h>         // bool
+#include <stddef.h>          // size_t
+#include <stdint.h>          // uint16_t
+#include "../board/params.h" // app_params
+
+// Exit statuses (contract): 0 pass, 1 fail, 2 indeterminate, >= 3 no inspection.
+enum rsim_exit {
+    RSIM_PASS = 0, RSIM_FAIL = 1, RSIM_INDETERMINATE = 2,
+    RSIM_UNREACHABLE = 3,  // cannot connect, or the link died and did not come back
+    RSIM_PROTOCOL = 4,     // identity/word order wrong, inconsistent answers, board restarted mid-session
+    RSIM_BOARD_ERROR = 5,  // the board refused a request or reported an error (fit failed, no ridge)
+    RSIM_USAGE = 6,        // bad options or an unreadable scan
+};
+
+typedef struct rsim_bus {
+    void *mb;             // modbus_t *
+    bool rtu;
+    char host[64];
+    int port;
+    char device[128];
+    int baud;
+    int unit;
+    char where[160];      // "127.0.0.1:1502" or "/dev/ttyV1 at 19200 baud", for messages
+    int last_exception;   // Modbus exception code of the last failed request (0: not an exception)
+    char err[256];        // what went wrong with the last failed request
+} rsim_bus;
+
+// Opens the link. 0, or -1 with bus->err set.
+int rsim_bus_open(rsim_bus *bus);
+// Closes and reopens (after a dropped link); tries up to `tries` times. 0 / -1.
+int rsim_bus_reopen(rsim_bus *bus, int tries);
+void rsim_bus_close(rsim_bus *bus);
+// Register access: 0, or -1 with bus->err and bus->last_exception set.
+int rsim_read(rsim_bus *bus, uint16_t addr, uint16_t n, uint16_t *out);
+int rsim_write(rsim_bus *bus, uint16_t addr, uint16_t n, const uint16_t *v);
+// True when the last failure was a Modbus exception (the link is fine), false for a link failure.
+bool rsim_bus_was_exception(const rsim_bus *bus);
+
+// Fault injection for the tests (hidden option --fault).
+typedef struct rsim_faults {
+    uint32_t disconnect_after_batch; // close and reopen the link after this batch (0: none)
+    uint32_t repeat_batch;           // send this batch twice (0: none)
+    uint32_t gap_batch;              // before this batch, send the next one first and expect a refusal
+} rsim_faults;
+
+typedef struct rsim_opts {
+    const char *scan;
+    bool json;
+    double rate;               // points per second (0: as fast as the link goes)
+    const char *gpio_start;    // sim GPIO socket of the board: start by CYCLE_DONE instead of a command
+    unsigned gpio_offset;      // CYCLE_DONE line offset on that socket
+    double scale;              // scan units to mm
+    double timeout_s;          // for the whole fit
+    // Parameter overrides: a bit per field set on the command line.
+    app_params p;
+    uint32_t set;              // RSIM_SET_* bits
+    rsim_faults faults;
+} rsim_opts;
+
+#define RSIM_SET_STRATEGY (1u << 0)
+#define RSIM_SET_PROBE (1u << 1)
+#define RSIM_SET_TIP_R (1u << 2)
+#define RSIM_SET_H_NOM (1u << 3)
+#define RSIM_SET_W_NOM (1u << 4)
+#define RSIM_SET_H_TOL (1u << 5)
+#define RSIM_SET_W_TOL (1u << 6)
+#define RSIM_SET_M_MAX (1u << 7)
+#define RSIM_SET_H_MAX (1u << 8)
+#define RSIM_SET_H_BOUNDS (1u << 9)
+#define RSIM_SET_W_BOUNDS (1u << 10)
+#define RSIM_SET_START_POINT (1u << 11)
+#define RSIM_SET_EVALS (1u << 12)
+#define RSIM_SET_TIME (1u << 13)
+#define RSIM_SET_TOL (1u << 14)
+#define RSIM_SET_M (1u << 15)
+#define RSIM_SET_GUARD_K (1u << 16)
+
+// What one inspection produced, decoded from the result block, plus the session's own figures.
+typedef struct rsim_outcome {
+    uint16_t result[60];        // the raw result block 400-459
+    uint32_t points_sent;
+    double upload_ms, session_ms;
+    double poll_ms_max, poll_ms_sum;
+    uint32_t polls_fitting;
+    app_params p;               // the parameters the board used
+} rsim_outcome;
+
+// Runs one inspection. Returns an rsim_exit status; on >= 3 a message is already printed on stderr.
+int rsim_session(rsim_bus *bus, const rsim_opts *o, const float *xyz, uint32_t n, rsim_outcome *out);
+
+// Prints the report (text or JSON) and returns the exit status of the verdict.
+int rsim_report(const rsim_opts *o, const rsim_bus *bus, const rsim_outcome *out);
+
+#endif

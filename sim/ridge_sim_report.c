@@ -1,0 +1,85 @@
+// ridge-sim's report: the result block decoded into the host report (sim/report.h, the same struct
+// and printers `ridgefit fit` uses) plus the verdict, then the board-side lines (tolerances as the
+// board judged them, upload and poll figures).
+#include <stdio.h>           // printf
+#include <string.h>          // memset
+#include "../board/regmap.h" // REG_R_*
+#include "../core/fit.h"     // fit_strategy_name, fit_stop_name
+#include "report.h"          // report_print_json
+#include "ridge_sim.h"       // rsim_report
+
+static report rsim_rep;
+
+#define RR(reg) (out->result + ((reg) - REG_RESULT_FIRST))
+
+static void get3(const uint16_t *r, double v[3]) {
+    for (int i = 0; i < 3; i++)
+        v[i] = reg_get_f32(r + 2 * i);
+}
+
+static const char *verdict_name(uint16_t v) {
+    switch (v) {
+    case VERDICT_PASS: return "pass";
+    case VERDICT_FAIL: return "fail";
+    case VERDICT_INDETERMINATE: return "indeterminate";
+    default: return "error";
+    }
+}
+
+int rsim_report(const rsim_opts *o, const rsim_bus *bus, const rsim_outcome *out) {
+    static const char *const probes[] = {"surface", "centres", "vertical"};
+    report *r = &rsim_rep;
+    memset(r, 0, sizeof *r);
+    uint16_t strategy = *RR(REG_R_STRATEGY), stop = *RR(REG_R_STOP), probe = *RR(REG_R_PROBE);
+    uint16_t verdict = *RR(REG_R_VERDICT), bits = *RR(REG_R_FAIL_BITS);
+    r->strategy = fit_strategy_name((fit_strategy)strategy);
+    r->stop = fit_stop_name((fit_stop)stop);
+    r->probe = probe < 3 ? probes[probe] : "?";
+    r->verdict = verdict_name(verdict);
+    r->tip_r = reg_get_f32(RR(REG_R_TIP_R));
+    r->h = reg_get_f32(RR(REG_R_H));
+    r->w = reg_get_f32(RR(REG_R_W));
+    r->h_sigma = reg_get_f32(RR(REG_R_H_SIGMA));
+    r->w_sigma = reg_get_f32(RR(REG_R_W_SIGMA));
+    get3(RR(REG_R_AXIS_POINT), r->axis_point);
+    get3(RR(REG_R_AXIS_DIR), r->axis_dir);
+    get3(RR(REG_R_NORMAL), r->normal);
+    r->M = reg_get_f32(RR(REG_R_M));
+    r->H = reg_get_f32(RR(REG_R_HH));
+    r->D = reg_get_f32(RR(REG_R_D));
+    r->M_trim = reg_get_f32(RR(REG_R_M_TRIM));
+    r->rms = reg_get_f32(RR(REG_R_RMS));
+    r->evaluations = reg_get_u32(RR(REG_R_EVALS));
+    r->points_used = reg_get_u32(RR(REG_R_POINTS_USED));
+    r->elapsed_ms = reg_get_f32(RR(REG_R_ELAPSED_MS));
+    const app_params *p = &out->p;
+    // The host report's tolerances are symmetric; give them only when the board's are.
+    if (p->h_tol_lo == -p->h_tol_hi)
+        r->h_tol = (report_tol){1, p->h_nom, p->h_tol_hi};
+    if (p->w_tol_lo == -p->w_tol_hi)
+        r->w_tol = (report_tol){1, p->w_nom, p->w_tol_hi};
+    double poll_mean = out->polls_fitting ? out->poll_ms_sum / out->polls_fitting : 0.0;
+    if (o->json) {
+        report_print_json(stdout, r);
+        return verdict == VERDICT_PASS ? RSIM_PASS : verdict == VERDICT_FAIL ? RSIM_FAIL : RSIM_INDETERMINATE;
+    }
+    printf("inspection of %s (%u points) on board %s\n", o->scan, out->points_sent, bus->where);
+    report_print_text(stdout, r);
+    printf("  board judgement (fail bits 0x%04X):\n", bits);
+    printf("    h  nominal %8.4f  actual %8.4f  dev %+8.4f  tol %+.4f/%+.4f  %s\n", (double)p->h_nom, r->h,
+           (double)reg_get_f32(RR(REG_R_H_DEV)), (double)p->h_tol_lo, (double)p->h_tol_hi,
+           (bits & 1u) ? "FAIL" : (bits & 0x100u) ? "INDETERMINATE" : "PASS");
+    printf("    w  nominal %8.4f  actual %8.4f  dev %+8.4f  tol %+.4f/%+.4f  %s\n", (double)p->w_nom, r->w,
+           (double)reg_get_f32(RR(REG_R_W_DEV)), (double)p->w_tol_lo, (double)p->w_tol_hi,
+           (bits & 2u) ? "FAIL" : (bits & 0x200u) ? "INDETERMINATE" : "PASS");
+    if (p->M_max > 0.0f)
+        printf("    M  limit %.4f  actual %.5f  %s\n", (double)p->M_max, r->M, (bits & 4u) ? "FAIL" : "PASS");
+    if (p->H_max > 0.0f)
+        printf("    H  limit %.4f  actual %.5f  %s\n", (double)p->H_max, r->H, (bits & 8u) ? "FAIL" : "PASS");
+    printf("  result %u: %s; upload %.1f ms, session %.1f ms\n", *RR(REG_R_SEQ), r->verdict, out->upload_ms,
+           out->session_ms);
+    printf("  status polls while fitting: %u, answer time max %.3f ms, mean %.3f ms\n", out->polls_fitting,
+           out->poll_ms_max, poll_mean);
+    printf("  verdict: %s\n", verdict == VERDICT_PASS ? "PASS" : verdict == VERDICT_FAIL ? "FAIL" : "INDETERMINATE");
+    return verdict == VERDICT_PASS ? RSIM_PASS : verdict == VERDICT_FAIL ? RSIM_FAIL : RSIM_INDETERMINATE;
+}
