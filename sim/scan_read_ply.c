@@ -42,6 +42,12 @@ static size_t type_size(ply_type t) {
     return sizes[t];
 }
 
+// Largest value of an integer type (list counts).
+static double type_max(ply_type t) {
+    static const double maxima[] = {0, 127.0, 255.0, 32767.0, 65535.0, 2147483647.0, 4294967295.0, 0, 0};
+    return maxima[t];
+}
+
 static ply_type type_from_name(const char *s) {
     static const struct { const char *name; ply_type t; } names[] = {
         {"char", T_I8},    {"int8", T_I8},     {"uchar", T_U8},  {"uint8", T_U8},     {"short", T_I16},
@@ -262,8 +268,10 @@ static int body_ascii(scan_ctx *c, const ply_header *h) {
                 if (pr_r == 2) return scan_fail_line(c, c->src->line, "NaN or infinite value '%.40s' in %s %llu", tok, el->name, (unsigned long long)(i + 1));
                 if (pr_r == 1 || *q) return scan_fail_line(c, c->src->line, "not a number: '%.40s'", tok);
                 if (pr->count_type != T_NONE) {
-                    if (val < 0 || val != (double)(uint64_t)val)
-                        return scan_fail_line(c, c->src->line, "list length '%.40s' is not a non-negative integer", tok);
+                    // checked against the count type's range before any conversion (no UB on 1e64)
+                    if (val < 0 || val > type_max(pr->count_type) || val != (double)(uint64_t)val)
+                        return scan_fail_line(c, c->src->line, "list length '%.40s' is not an integer in 0..%.0f", tok,
+                                              type_max(pr->count_type));
                     uint64_t items = (uint64_t)val;
                     for (uint64_t k = 0; k < items; k++) {
                         tok = ascii_token(c, &cursor, &err);
