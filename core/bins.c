@@ -11,9 +11,9 @@
 // this many area-sized cells. A real volume cloud is thicker and gets cells sized for its volume.
 #define BINS_FLAT_RATIO 8.0f
 // Growth factor and step bound when the chosen cell gives too many cells: the cell is floored at
-// 1e-6 of the extent, and 1.25^200 >> 1e6, so the loop always ends with a grid that fits.
-#define BINS_GROW 1.25f
-#define BINS_GROW_STEPS_MAX 200u
+// 1e-6 of the extent, and 1.05^400 > 1e8 >> 1e6, so the loop always ends with a grid that fits.
+#define BINS_GROW 1.05f
+#define BINS_GROW_STEPS_MAX 400u
 // Bisection steps for the cube root of the volume rule (interval shrinks 2^-40).
 #define BINS_CBRT_STEPS 40u
 // +infinity without <math.h>.
@@ -37,9 +37,9 @@ static inline uint32_t bins_axis_index(float g, uint32_t n) {
 }
 
 static inline uint32_t bins_cell_of(const bins *b, float x, float y, float z) {
-    uint32_t ix = bins_axis_index((x - b->lo[0]) * b->inv_cell, b->nx);
-    uint32_t iy = bins_axis_index((y - b->lo[1]) * b->inv_cell, b->ny);
-    uint32_t iz = bins_axis_index((z - b->lo[2]) * b->inv_cell, b->nz);
+    uint32_t ix = bins_axis_index((x - b->lo[0]) * b->inv_cell[0], b->nx);
+    uint32_t iy = bins_axis_index((y - b->lo[1]) * b->inv_cell[1], b->ny);
+    uint32_t iz = bins_axis_index((z - b->lo[2]) * b->inv_cell[2], b->nz);
     return (iz * b->ny + iy) * b->nx + ix;
 }
 
@@ -63,9 +63,14 @@ static float bins_cbrt_in(float v, float lo, float hi) {
 }
 
 // Cell edge that gives about BINS_POINTS_PER_CELL points per occupied cell: by length for a line,
-// by area for a flat (2.5D) set, by volume otherwise. e holds the three extents.
-static float bins_cell_from_density(const float e[3], uint32_t n) {
+// by area for a flat (2.5D) set, by volume otherwise. e holds the three extents. For a flat set,
+// *flat is its thin axis, which then gets a single layer of cells (columns across the surface: a
+// height-field scan puts only the points near the surface in each column, and the whole cell budget
+// goes to the two long axes); otherwise *flat is 3.
+static float bins_cell_from_density(const float e[3], uint32_t n, uint32_t *flat) {
     float e1 = e[0], e2 = e[1], e3 = e[2];
+    uint32_t thin = (e[0] <= e[1] && e[0] <= e[2]) ? 0u : (e[1] <= e[2] ? 1u : 2u);
+    *flat = 3u;
     // Sort descending: e1 >= e2 >= e3.
     if (e2 > e1) { float t = e1; e1 = e2; e2 = t; }
     if (e3 > e2) { float t = e2; e2 = e3; e3 = t; }
@@ -76,7 +81,10 @@ static float bins_cell_from_density(const float e[3], uint32_t n) {
     float c1 = e1 / cells;
     if (c1 >= e2) return c1; // a line (or nearly)
     float c2 = fm_sqrtf(e1 / cells * e2);
-    if (e3 < BINS_FLAT_RATIO * c2) return c2; // flat: a surface scan
+    if (e3 < BINS_FLAT_RATIO * c2) { // flat: a surface scan
+        *flat = thin;
+        return c2;
+    }
     // Volume: c^3 = e1 e2 e3 / cells, and c lies between c2 and e3 (c2 < e3 here).
     return bins_cbrt_in(c2 * c2 * e3, c2, e3);
 }
@@ -104,20 +112,24 @@ core_err bins_build(bins *b, float *x, float *y, float *z, uint32_t n,
         mag = fm_maxf(mag, fm_maxf(fm_absf(lo[k]), fm_absf(hi[k])));
     }
     float emax = fm_maxf(e[0], fm_maxf(e[1], e[2]));
-    float cell = cell_size > 0.0f ? cell_size : bins_cell_from_density(e, n);
+    uint32_t flat = 3u;
+    float cell = cell_size > 0.0f ? cell_size : bins_cell_from_density(e, n, &flat);
     // A cell far below the coordinates' resolution would make indices meaningless.
     cell = fm_maxf(cell, fm_maxf(emax, mag) * 1.0e-6f);
     if (!(cell > 1.0e-30f)) cell = 1.0f;
-    uint32_t nx = 1u, ny = 1u, nz = 1u;
+    float ck[3];
+    uint32_t nk[3] = {1u, 1u, 1u};
     bool fits = false;
     for (uint32_t s = 0u; s < BINS_GROW_STEPS_MAX && !fits; s++) {
-        nx = bins_axis_cells(e[0], cell);
-        ny = bins_axis_cells(e[1], cell);
-        nz = bins_axis_cells(e[2], cell);
-        uint64_t total = (uint64_t)nx * ny * nz;
-        fits = total <= cells_max && nx <= BINS_AXIS_MAX && ny <= BINS_AXIS_MAX && nz <= BINS_AXIS_MAX;
+        for (uint32_t k = 0u; k < 3u; k++) {
+            ck[k] = k == flat ? e[k] + cell : cell; // the thin axis of a flat set: one layer
+            nk[k] = bins_axis_cells(e[k], ck[k]);
+        }
+        uint64_t total = (uint64_t)nk[0] * nk[1] * nk[2];
+        fits = total <= cells_max && nk[0] <= BINS_AXIS_MAX && nk[1] <= BINS_AXIS_MAX && nk[2] <= BINS_AXIS_MAX;
         if (!fits) cell *= BINS_GROW;
     }
+    const uint32_t nx = nk[0], ny = nk[1], nz = nk[2];
     if (!fits) return CORE_ERR_CAPACITY; // unreachable for finite extents; kept as a guard
     b->x = x;
     b->y = y;
@@ -130,9 +142,13 @@ core_err bins_build(bins *b, float *x, float *y, float *z, uint32_t n,
     b->ny = ny;
     b->nz = nz;
     for (uint32_t k = 0u; k < 3u; k++) b->lo[k] = lo[k];
-    b->cell = cell;
-    b->inv_cell = 1.0f / cell;
+    for (uint32_t k = 0u; k < 3u; k++) {
+        b->cell[k] = ck[k];
+        b->inv_cell[k] = 1.0f / ck[k];
+    }
     b->slack = (mag + emax) * BINS_SLACK_REL;
+    b->safe = 0;
+    b->safe_unit = 0.0f;
     uint32_t cells = nx * ny * nz;
 
     // Counting sort, American-flag style: count, prefix sums, then swap each point straight into
@@ -202,45 +218,83 @@ static inline void bins_scan(const bins *b, uint32_t i0, uint32_t i1, float qx, 
     *bi = bj;
 }
 
-float bins_nearest(const bins *b, float qx, float qy, float qz, float r_max, uint32_t *hint) {
-    CORE_ASSERT(b != 0 && b->n > 0u && b->cell_start != 0);
-    if (!fm_isfinite(qx) || !fm_isfinite(qy) || !fm_isfinite(qz)) return (qx - qx) + (qy - qy) + (qz - qz); // NaN
-    const bool capped = fm_isfinite(r_max) && r_max >= 0.0f;
-    float best2 = capped ? r_max * r_max : BINS_INF;
-    uint32_t bi = BINS_NO_HINT;
-    if (hint && *hint < b->n) {
-        float d2 = bins_d2(b, *hint, qx, qy, qz);
-        if (d2 < best2) {
-            best2 = d2;
-            bi = *hint;
+// Squared safe radius of point i: no other point is nearer to anything within it.
+static inline float bins_safe_r2(const bins *b, uint32_t i) {
+    const float r = (float)b->safe[i] * b->safe_unit;
+    return r * r;
+}
+
+// What one query carries through its helpers.
+typedef struct bins_q {
+    float qx, qy, qz;    // the query
+    float gx, gy, gz;    // the query in grid units
+    int32_t cx, cy, cz;  // its cell, clamped to the grid
+    float qs;            // rounding slack for this query
+    float best2;         // squared distance of the best point so far (or of the cap)
+    uint32_t bi;         // that point, or BINS_NO_HINT
+} bins_q;
+
+static inline void bins_scan_cell(const bins *b, bins_q *s, uint32_t c) {
+    bins_scan(b, b->cell_start[c], b->cell_start[c + 1u], s->qx, s->qy, s->qz, &s->best2, &s->bi);
+}
+
+// Once some point is known, every closer point lies in the ball of radius sqrt(best2) and so in the
+// cells its bounding box meets: visit those (rows of contiguous cells), skipping the cell `done`.
+static void bins_sweep_ball(const bins *b, bins_q *s, uint32_t done) {
+    const float rad = fm_sqrtf(s->best2) + s->qs;
+    const float rx = rad * b->inv_cell[0], ry = rad * b->inv_cell[1], rz = rad * b->inv_cell[2];
+    const uint32_t x0 = bins_axis_index(s->gx - rx, b->nx), x1 = bins_axis_index(s->gx + rx, b->nx);
+    const uint32_t y0 = bins_axis_index(s->gy - ry, b->ny), y1 = bins_axis_index(s->gy + ry, b->ny);
+    const uint32_t z0 = bins_axis_index(s->gz - rz, b->nz), z1 = bins_axis_index(s->gz + rz, b->nz);
+    const uint32_t *cs = b->cell_start;
+    for (uint32_t iz = z0; iz <= z1; iz++) {
+        const float gzb = bins_gap(s->qz, b->lo[2] + (float)iz * b->cell[2], b->cell[2], s->qs);
+        const float dz2 = gzb * gzb;
+        if (dz2 >= s->best2) continue;
+        for (uint32_t iy = y0; iy <= y1; iy++) {
+            const float gyb = bins_gap(s->qy, b->lo[1] + (float)iy * b->cell[1], b->cell[1], s->qs);
+            if (dz2 + gyb * gyb >= s->best2) continue;
+            const uint32_t row = (iz * b->ny + iy) * b->nx;
+            uint32_t a = row + x0, e = row + x1;
+            if (done >= a && done <= e) { // split the run around the cell already scanned
+                if (done > a) bins_scan(b, cs[a], cs[done], s->qx, s->qy, s->qz, &s->best2, &s->bi);
+                a = done + 1u;
+                if (a > e) continue;
+            }
+            bins_scan(b, cs[a], cs[e + 1u], s->qx, s->qy, s->qz, &s->best2, &s->bi);
         }
     }
-    const float cell = b->cell, inv = b->inv_cell;
+}
+
+// The general search when nothing is known yet: Chebyshev shells r = r_first, r_first + 1, ...
+// around the query's cell, clipped to the ball of the best distance so far, until the next shell is
+// farther than that distance or no cells remain.
+static void bins_shells(const bins *b, bins_q *s, int32_t r_first) {
+    const float cwx = b->cell[0], cwy = b->cell[1], cwz = b->cell[2];
     const float lx = b->lo[0], ly = b->lo[1], lz = b->lo[2];
+    const float qx = s->qx, qy = s->qy, qz = s->qz, gx = s->gx, gy = s->gy, gz = s->gz, qs = s->qs;
     const int32_t nx = (int32_t)b->nx, ny = (int32_t)b->ny, nz = (int32_t)b->nz;
-    const float gx = (qx - lx) * inv, gy = (qy - ly) * inv, gz = (qz - lz) * inv;
-    const int32_t cx = (int32_t)bins_axis_index(gx, b->nx);
-    const int32_t cy = (int32_t)bins_axis_index(gy, b->ny);
-    const int32_t cz = (int32_t)bins_axis_index(gz, b->nz);
-    // Rounding slack for this query: the grid's own plus a share of the query's magnitude.
-    const float qs = b->slack + (fm_absf(qx) + fm_absf(qy) + fm_absf(qz)) * BINS_SLACK_REL;
+    const int32_t cx = s->cx, cy = s->cy, cz = s->cz;
     const uint32_t *cs = b->cell_start;
+    float best2 = s->best2;
+    uint32_t bi = s->bi;
     int32_t r_last = nx;
     if (ny > r_last) r_last = ny;
     if (nz > r_last) r_last = nz;
 
-    for (int32_t r = 0; r < r_last; r++) {
+    for (int32_t r = r_first; r < r_last; r++) {
         // Shell r clipped to the cells meeting the ball of radius sqrt(best2) (+ slack).
         int32_t x0 = cx - r, x1 = cx + r, y0 = cy - r, y1 = cy + r, z0 = cz - r, z1 = cz + r;
         int32_t a;
         if (best2 < BINS_INF) {
-            float rad = (fm_sqrtf(best2) + qs) * inv;
-            a = (int32_t)bins_axis_index(gx - rad, b->nx); if (a > x0) x0 = a;
-            a = (int32_t)bins_axis_index(gx + rad, b->nx); if (a < x1) x1 = a;
-            a = (int32_t)bins_axis_index(gy - rad, b->ny); if (a > y0) y0 = a;
-            a = (int32_t)bins_axis_index(gy + rad, b->ny); if (a < y1) y1 = a;
-            a = (int32_t)bins_axis_index(gz - rad, b->nz); if (a > z0) z0 = a;
-            a = (int32_t)bins_axis_index(gz + rad, b->nz); if (a < z1) z1 = a;
+            const float rad = fm_sqrtf(best2) + qs;
+            const float rx = rad * b->inv_cell[0], ry = rad * b->inv_cell[1], rz = rad * b->inv_cell[2];
+            a = (int32_t)bins_axis_index(gx - rx, b->nx); if (a > x0) x0 = a;
+            a = (int32_t)bins_axis_index(gx + rx, b->nx); if (a < x1) x1 = a;
+            a = (int32_t)bins_axis_index(gy - ry, b->ny); if (a > y0) y0 = a;
+            a = (int32_t)bins_axis_index(gy + ry, b->ny); if (a < y1) y1 = a;
+            a = (int32_t)bins_axis_index(gz - rz, b->nz); if (a > z0) z0 = a;
+            a = (int32_t)bins_axis_index(gz + rz, b->nz); if (a < z1) z1 = a;
         } else {
             if (x0 < 0) x0 = 0;
             if (x1 > nx - 1) x1 = nx - 1;
@@ -254,7 +308,7 @@ float bins_nearest(const bins *b, float qx, float qy, float qz, float r_max, uin
         const bool x_ends = (cx - r >= x0) || (cx + r <= x1);
         for (int32_t kz = 0; kz <= z1 - z0; kz++) {
             const int32_t iz = bins_order(cz, z0, z1, kz);
-            const float gzb = bins_gap(qz, lz + (float)iz * cell, cell, qs);
+            const float gzb = bins_gap(qz, lz + (float)iz * cwz, cwz, qs);
             const float dz2 = gzb * gzb;
             if (dz2 >= best2) continue;
             const bool zface = iz == cz - r || iz == cz + r;
@@ -267,7 +321,7 @@ float bins_nearest(const bins *b, float qx, float qy, float qz, float r_max, uin
                     iy = ky == 0 ? cy - r : cy + r;
                     if (iy < y0 || iy > y1) continue;
                 }
-                const float gyb = bins_gap(qy, ly + (float)iy * cell, cell, qs);
+                const float gyb = bins_gap(qy, ly + (float)iy * cwy, cwy, qs);
                 const float dyz2 = dz2 + gyb * gyb;
                 if (dyz2 >= best2) continue;
                 const uint32_t row = ((uint32_t)iz * (uint32_t)ny + (uint32_t)iy) * (uint32_t)nx;
@@ -277,14 +331,14 @@ float bins_nearest(const bins *b, float qx, float qy, float qz, float r_max, uin
                     continue;
                 }
                 if (cx - r >= x0) {
-                    const float gxb = bins_gap(qx, lx + (float)(cx - r) * cell, cell, qs);
+                    const float gxb = bins_gap(qx, lx + (float)(cx - r) * cwx, cwx, qs);
                     if (dyz2 + gxb * gxb < best2) {
                         const uint32_t c = row + (uint32_t)(cx - r);
                         bins_scan(b, cs[c], cs[c + 1u], qx, qy, qz, &best2, &bi);
                     }
                 }
                 if (cx + r <= x1) {
-                    const float gxb = bins_gap(qx, lx + (float)(cx + r) * cell, cell, qs);
+                    const float gxb = bins_gap(qx, lx + (float)(cx + r) * cwx, cwx, qs);
                     if (dyz2 + gxb * gxb < best2) {
                         const uint32_t c = row + (uint32_t)(cx + r);
                         bins_scan(b, cs[c], cs[c + 1u], qx, qy, qz, &best2, &bi);
@@ -296,19 +350,80 @@ float bins_nearest(const bins *b, float qx, float qy, float qz, float r_max, uin
         // faces that still have cells beyond them. None left: every cell has been considered.
         float lb = BINS_INF;
         bool more = false;
-        if (cx + r + 1 < nx) { more = true; lb = fm_minf(lb, lx + (float)(cx + r + 1) * cell - qx); }
-        if (cx - r - 1 >= 0) { more = true; lb = fm_minf(lb, qx - (lx + (float)(cx - r) * cell)); }
-        if (cy + r + 1 < ny) { more = true; lb = fm_minf(lb, ly + (float)(cy + r + 1) * cell - qy); }
-        if (cy - r - 1 >= 0) { more = true; lb = fm_minf(lb, qy - (ly + (float)(cy - r) * cell)); }
-        if (cz + r + 1 < nz) { more = true; lb = fm_minf(lb, lz + (float)(cz + r + 1) * cell - qz); }
-        if (cz - r - 1 >= 0) { more = true; lb = fm_minf(lb, qz - (lz + (float)(cz - r) * cell)); }
+        if (cx + r + 1 < nx) { more = true; lb = fm_minf(lb, lx + (float)(cx + r + 1) * cwx - qx); }
+        if (cx - r - 1 >= 0) { more = true; lb = fm_minf(lb, qx - (lx + (float)(cx - r) * cwx)); }
+        if (cy + r + 1 < ny) { more = true; lb = fm_minf(lb, ly + (float)(cy + r + 1) * cwy - qy); }
+        if (cy - r - 1 >= 0) { more = true; lb = fm_minf(lb, qy - (ly + (float)(cy - r) * cwy)); }
+        if (cz + r + 1 < nz) { more = true; lb = fm_minf(lb, lz + (float)(cz + r + 1) * cwz - qz); }
+        if (cz - r - 1 >= 0) { more = true; lb = fm_minf(lb, qz - (lz + (float)(cz - r) * cwz)); }
         if (!more) break;
         lb -= qs;
         if (lb > 0.0f && lb * lb >= best2) break;
     }
-    if (bi == BINS_NO_HINT) return capped ? r_max : fm_sqrtf(best2);
-    if (hint) *hint = bi;
-    return fm_sqrtf(best2);
+    s->best2 = best2;
+    s->bi = bi;
+}
+
+float bins_nearest(const bins *b, float qx, float qy, float qz, float r_max, uint32_t *hint) {
+    CORE_ASSERT(b != 0 && b->n > 0u && b->cell_start != 0);
+    const float nonfinite = (qx - qx) + (qy - qy) + (qz - qz); // 0, or NaN if any coordinate is not finite
+    if (nonfinite != 0.0f) return nonfinite;
+    const bool capped = fm_isfinite(r_max) && r_max >= 0.0f;
+    bins_q s;
+    s.qx = qx, s.qy = qy, s.qz = qz;
+    s.best2 = capped ? r_max * r_max : BINS_INF;
+    s.bi = BINS_NO_HINT;
+    if (hint && *hint < b->n) {
+        float d2 = bins_d2(b, *hint, qx, qy, qz);
+        if (d2 < s.best2) {
+            s.best2 = d2;
+            s.bi = *hint;
+        }
+    }
+    s.gx = (qx - b->lo[0]) * b->inv_cell[0];
+    s.gy = (qy - b->lo[1]) * b->inv_cell[1];
+    s.gz = (qz - b->lo[2]) * b->inv_cell[2];
+    s.cx = (int32_t)bins_axis_index(s.gx, b->nx);
+    s.cy = (int32_t)bins_axis_index(s.gy, b->ny);
+    s.cz = (int32_t)bins_axis_index(s.gz, b->nz);
+    // Rounding slack for this query: the grid's own plus a share of the query's magnitude.
+    s.qs = b->slack + (fm_absf(qx) + fm_absf(qy) + fm_absf(qz)) * BINS_SLACK_REL;
+    // A hint whose safe ball holds q is the nearest point: the warm-started query ends here.
+    if (b->safe && s.bi != BINS_NO_HINT && s.best2 <= bins_safe_r2(b, s.bi)) return fm_sqrtf(s.best2);
+    // The query's own cell next: usually it holds the nearest point or one close to it.
+    const uint32_t own = ((uint32_t)s.cz * b->ny + (uint32_t)s.cy) * b->nx + (uint32_t)s.cx;
+    bins_scan_cell(b, &s, own);
+    if (s.best2 < BINS_INF) {
+        if (!(b->safe && s.bi != BINS_NO_HINT && s.best2 <= bins_safe_r2(b, s.bi))) bins_sweep_ball(b, &s, own);
+    } else {
+        bins_shells(b, &s, 1);
+    }
+    if (s.bi == BINS_NO_HINT) return capped ? r_max : fm_sqrtf(s.best2);
+    if (hint) *hint = s.bi;
+    return fm_sqrtf(s.best2);
+}
+
+core_err bins_attach_safe(bins *b, uint8_t *safe) {
+    if (!b || !safe || !b->cell_start || b->n == 0u) return CORE_ERR_ARG;
+    b->safe = 0; // the queries below must not use a half-filled table
+    const float cell = fm_minf(b->cell[0], fm_minf(b->cell[1], b->cell[2]));
+    // Quantised down, and shrunk by 2^-12 more, so a float comparison near the edge stays on the safe side.
+    const float to_steps = 255.0f / cell * (1.0f - 2.44140625e-4f);
+    uint32_t hint = BINS_NO_HINT;
+    for (uint32_t i = 0u; i < b->n; i++) {
+        // The nearest *other* point: hide point i at infinity for its own query (its cell range is
+        // fixed, so the grid is unaffected), capped at two cells since radii stop at one.
+        const float xi = b->x[i];
+        b->x[i] = BINS_INF;
+        float d = bins_nearest(b, xi, b->y[i], b->z[i], 2.0f * cell, &hint);
+        b->x[i] = xi;
+        float steps = 0.5f * d * to_steps;
+        safe[i] = steps >= 255.0f ? (uint8_t)255u : (uint8_t)(steps > 0.0f ? (uint32_t)steps : 0u);
+        hint = i; // the next point in cell order is usually beside this one
+    }
+    b->safe = safe;
+    b->safe_unit = cell / 255.0f;
+    return CORE_OK;
 }
 
 float bins_nearest_brute(const bins *b, float qx, float qy, float qz) {

@@ -19,9 +19,11 @@ typedef struct bins {
     uint32_t cells_max;
     uint32_t nx, ny, nz;   // cells along each axis; nx * ny * nz <= cells_max
     float lo[3];           // grid corner (minimum)
-    float cell;            // cell edge length
-    float inv_cell;
+    float cell[3];         // cell edge along each axis: a cube, except a flat set's single thin layer
+    float inv_cell[3];
     float slack;           // rounding margin added to cell boxes so pruning never drops the nearest point
+    const uint8_t *safe;   // per-point safe radii in safe_unit steps (bins_attach_safe), or NULL
+    float safe_unit;
 } bins;
 
 // Storage for a grid of `cells` cells, to declare static next to the points it indexes.
@@ -48,6 +50,17 @@ typedef struct bins_storage {
 // @retval CORE_ERR_CAPACITY n == UINT32_MAX (that index is BINS_NO_HINT)
 core_err bins_build(bins *b, float *x, float *y, float *z, uint32_t n,
                     uint32_t *cell_start, uint32_t *cursor, uint32_t cells_max, float cell_size);
+
+// Optional, after bins_build: fills safe[0, n) with each point's safe radius, half the distance to its
+// nearest other point (quantised down to 1/255 of a cell, at most one cell): within that radius of a
+// point, no other point is nearer. Then a query whose hint (or first point found) lies that close to
+// q returns at once: a warm-started query near the surface costs one distance. The table is indexed
+// like the permuted points, must outlive b, and is dropped by the next bins_build. 1 byte per point
+// (the scan then costs BINS_BYTES_PER_POINT + 1 = 15 bytes of static RAM per point).
+// Cost: one nearest-other-point query per point.
+// @retval CORE_OK
+// @retval CORE_ERR_ARG  NULL, or b not built
+core_err bins_attach_safe(bins *b, uint8_t *safe);
 
 // Distance from q to its nearest point, exact to float rounding for any finite q, however far away.
 // r_max caps the search: when no point lies within r_max the result is r_max (bounded cost,

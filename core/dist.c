@@ -1,12 +1,14 @@
 // Hausdorff-type distances from template points to a scan in bins: one nearest-neighbour query per
 // template point, then max, (weighted) mean, rms and a trimmed mean over the per-point distances.
-// Sums are compensated (Kahan) so float results stay within a few ulp of a double computation.
+// Sums are blocked (plain float sums of DIST_BLOCK points, then a compensated Kahan sum of the
+// blocks), so float results stay within a few ulp of a double computation at little cost.
 #include "dist.h"  // dist_template_to_scan, dist_directed_max
 #include "fmath.h" // fm_isfinite, fm_sqrtf
 
 #include <stdbool.h> // bool
 
 #define DIST_INF __builtin_inff()
+#define DIST_BLOCK 32u
 
 // Compensated float sum.
 typedef struct ksum {
@@ -70,7 +72,7 @@ core_err dist_template_to_scan(const bins *scan, const dist_query *q, dist_stats
     float *keep_d = q->scratch;
     float *sel = (trimming && w) ? q->scratch + m : q->scratch;
     ksum sw = {0.0f, 0.0f}, swd = {0.0f, 0.0f}, swd2 = {0.0f, 0.0f};
-    float H = 0.0f;
+    float H = 0.0f, bw = 0.0f, bwd = 0.0f, bwd2 = 0.0f; // plain sums of the current block
     for (uint32_t i = 0u; i < m; i++) {
         float wi = 1.0f;
         if (w) {
@@ -81,9 +83,15 @@ core_err dist_template_to_scan(const bins *scan, const dist_query *q, dist_stats
         float d = bins_nearest(scan, q->x[i], q->y[i], q->z[i], q->r_max, q->hints ? &q->hints[i] : 0);
         if (d != d) return CORE_ERR_NAN; // a template coordinate was not finite
         H = fm_maxf(H, d);
-        ksum_add(&sw, wi);
-        ksum_add(&swd, wi * d);
-        ksum_add(&swd2, wi * d * d);
+        bw += wi;
+        bwd += wi * d;
+        bwd2 += wi * d * d;
+        if ((i + 1u) % DIST_BLOCK == 0u || i + 1u == m) {
+            ksum_add(&sw, bw);
+            ksum_add(&swd, bwd);
+            ksum_add(&swd2, bwd2);
+            bw = bwd = bwd2 = 0.0f;
+        }
         if (trimming) {
             sel[i] = d;
             if (w) keep_d[i] = d;

@@ -2,7 +2,8 @@
 // scans produce or that breaks grids (random volumes, duplicates, points on cell borders, one point,
 // all coincident, lines, planes, a thin 2.5D 0.5 mm grid) and for queries near and 1 m away; warm
 // starts (good, bad, stale hints) and capped queries equal their definitions; bins_build rejects bad
-// input and keeps every point exactly once.
+// input and keeps every point exactly once; all of it again with safe radii attached (the shortcut),
+// whose radii are checked against a double brute force.
 // Method: seeded point sets; every query compared bit-for-bit with bins_nearest_brute (same float
 // formula) and, within float rounding, with an independent brute force in double written here.
 #include <stdint.h>  // uint32_t
@@ -16,6 +17,8 @@
 static float px[NMAX], py[NMAX], pz[NMAX];
 static float ox[NMAX], oy[NMAX], oz[NMAX]; // the points as given, before the permutation
 static bins_storage store;
+static uint8_t safe[NMAX];
+static int with_safe; // the second run of every case attaches safe radii (bins_attach_safe)
 static bins B;
 static uint64_t rng_state;
 
@@ -39,12 +42,38 @@ static double brute_double(uint32_t n, float qx, float qy, float qz) {
     return sqrt(best);
 }
 
-static int build(uint32_t n, float cell) {
+// Safe radii must be no more than half the distance from each point to its nearest other point.
+static int check_safe_radii(uint32_t n) {
+    int bad = 0;
+    for (uint32_t i = 0; i < n && B.safe; i++) {
+        double best = INFINITY;
+        for (uint32_t j = 0; j < n; j++) {
+            if (j == i) continue;
+            double dx = (double)B.x[j] - B.x[i], dy = (double)B.y[j] - B.y[i], dz = (double)B.z[j] - B.z[i];
+            double d = sqrt(dx * dx + dy * dy + dz * dz);
+            if (d < best) best = d;
+        }
+        if ((double)B.safe[i] * B.safe_unit > 0.5 * best) bad++;
+    }
+    return bad;
+}
+
+static int build_with(uint32_t n, float cell, uint32_t cells_max) {
     memcpy(ox, px, n * sizeof(float));
     memcpy(oy, py, n * sizeof(float));
     memcpy(oz, pz, n * sizeof(float));
-    return bins_build(&B, px, py, pz, n, store.cell_start, store.cursor, BINS_CELLS_MAX, cell);
+    int e = bins_build(&B, px, py, pz, n, store.cell_start, store.cursor, cells_max, cell);
+    if (e == CORE_OK && with_safe) {
+        e = bins_attach_safe(&B, safe);
+        if (e == CORE_OK && n <= 6000 && check_safe_radii(n) != 0) {
+            printf("  safe radii too large\n");
+            e = -100;
+        }
+    }
+    return e;
 }
+
+static int build(uint32_t n, float cell) { return build_with(n, cell, BINS_CELLS_MAX); }
 
 // Checks one query cold, with a good, a bad and a stale hint, and capped; returns failures.
 static int check_query(uint32_t n, float qx, float qy, float qz) {
@@ -114,11 +143,11 @@ static int check_permutation(uint32_t n) {
         if (B.cell_start[c] > B.cell_start[c + 1]) bad++;
         for (uint32_t i = B.cell_start[c]; i < B.cell_start[c + 1]; i++) {
             double s = B.slack;
-            double x0 = B.lo[0] + (double)ix * B.cell, y0 = B.lo[1] + (double)iy * B.cell, z0 = B.lo[2] + (double)iz * B.cell;
+            double x0 = B.lo[0] + (double)ix * B.cell[0], y0 = B.lo[1] + (double)iy * B.cell[1], z0 = B.lo[2] + (double)iz * B.cell[2];
             // The last cell along an axis also holds points clamped into it.
-            if (B.x[i] < x0 - s || (ix + 1 < B.nx && B.x[i] > x0 + B.cell + s)) bad++;
-            if (B.y[i] < y0 - s || (iy + 1 < B.ny && B.y[i] > y0 + B.cell + s)) bad++;
-            if (B.z[i] < z0 - s || (iz + 1 < B.nz && B.z[i] > z0 + B.cell + s)) bad++;
+            if (B.x[i] < x0 - s || (ix + 1 < B.nx && B.x[i] > x0 + B.cell[0] + s)) bad++;
+            if (B.y[i] < y0 - s || (iy + 1 < B.ny && B.y[i] > y0 + B.cell[1] + s)) bad++;
+            if (B.z[i] < z0 - s || (iz + 1 < B.nz && B.z[i] > z0 + B.cell[2] + s)) bad++;
         }
     }
     return bad;
@@ -183,7 +212,7 @@ static void points_on_cell_borders(void) {
         px[i] = (float)(int)rng_range(0, 20); py[i] = (float)(int)rng_range(0, 20); pz[i] = (float)(int)rng_range(0, 6);
     }
     CHECK(build(n, 1.0f) == CORE_OK);
-    CHECK(B.cell == 1.0f);
+    CHECK(B.cell[0] == 1.0f && B.cell[1] == 1.0f && B.cell[2] == 1.0f);
     CHECK(check_permutation(n) == 0);
     int bad = 0;
     for (int i = 0; i < 400; i++) // queries on borders too
@@ -228,7 +257,7 @@ static void line_and_plane(void) {
     CHECK(check_queries_around(n, 1500, lo, hi) == 0);
     for (uint32_t i = 0; i < n; i++) { px[i] = rng_range(0, 50); py[i] = rng_range(0, 50); pz[i] = 2.0f; }
     CHECK(build(n, 0.0f) == CORE_OK);
-    CHECK(B.nz == 1);
+    CHECK(B.nz == 1 && B.nx > 10 && B.ny > 10);
     CHECK(check_permutation(n) == 0);
     CHECK(check_queries_around(n, 1500, lo, hi) == 0);
 }
@@ -246,10 +275,12 @@ static void thin_grid_2p5d(void) {
         }
     CHECK(build(n, 0.0f) == CORE_OK);
     CHECK(check_permutation(n) == 0);
-    // Cells are sized for the area (~3 points per column of cells), not the thin volume.
+    // Cells are sized for the area (~BINS_POINTS_PER_CELL points per column), not the thin volume:
+    // one layer of columns across the 3 mm.
     double cell_area = sqrt(60.0 * 40.0 * BINS_POINTS_PER_CELL / n);
-    CHECK_NEAR(B.cell, cell_area, 0.15 * cell_area);
-    CHECK(B.nz <= 6);
+    CHECK_NEAR(B.cell[0], cell_area, 0.15 * cell_area);
+    CHECK(B.cell[1] == B.cell[0]);
+    CHECK(B.nz == 1);
     double lo[3] = {-2, -2, -1}, hi[3] = {62, 42, 4};
     CHECK(check_queries_around(n, 4000, lo, hi) == 0);
 }
@@ -272,8 +303,7 @@ static void few_cells_allowed(void) {
     rng_seed(10);
     const uint32_t n = 3000;
     for (uint32_t i = 0; i < n; i++) { px[i] = rng_range(0, 40); py[i] = rng_range(0, 40); pz[i] = rng_range(0, 40); }
-    memcpy(ox, px, n * 4); memcpy(oy, py, n * 4); memcpy(oz, pz, n * 4);
-    CHECK(bins_build(&B, px, py, pz, n, store.cell_start, store.cursor, 7, 0.0f) == CORE_OK);
+    CHECK(build_with(n, 0.0f, 7) == CORE_OK);
     CHECK(B.nx * B.ny * B.nz <= 7);
     CHECK(check_permutation(n) == 0);
     double lo[3] = {-5, -5, -5}, hi[3] = {45, 45, 45};
@@ -307,17 +337,31 @@ static void build_errors(void) {
     CHECK(isnan(bins_nearest(&B, 0, INFINITY, 0, INFINITY, NULL)));
 }
 
+static void safe_radii_attach_errors(void) {
+    for (int i = 0; i < 10; i++) { px[i] = (float)i; py[i] = 0; pz[i] = 0; }
+    CHECK(build(10, 0.0f) == CORE_OK);
+    CHECK(bins_attach_safe(NULL, safe) == CORE_ERR_ARG);
+    CHECK(bins_attach_safe(&B, NULL) == CORE_ERR_ARG);
+    CHECK(bins_attach_safe(&B, safe) == CORE_OK);
+    // Unit spacing on a line: every radius is just under 0.5, never over.
+    for (int i = 0; i < 10; i++) CHECK(B.safe[i] * B.safe_unit <= 0.5f && B.safe[i] * B.safe_unit > 0.45f);
+    CHECK(build(10, 0.0f) == CORE_OK);
+    CHECK(with_safe || B.safe == NULL); // a rebuild drops the table
+}
+
+// Each case runs twice: plain, then with safe radii attached (the shortcut paths must stay exact).
+#define CASES(X) X(random_volume) X(clustered_volume) X(grid_with_duplicates) X(points_on_cell_borders) \
+    X(single_point) X(all_coincident) X(line_and_plane) X(thin_grid_2p5d) X(queries_one_metre_away)   \
+    X(few_cells_allowed)
+#define SAFE_VARIANT(c) static void c##_safe(void) { with_safe = 1; c(); with_safe = 0; }
+CASES(SAFE_VARIANT)
+#define RUN_PLAIN(c) RUN(c);
+#define RUN_SAFE(c) RUN(c##_safe);
+
 int main(void) {
-    RUN(random_volume);
-    RUN(clustered_volume);
-    RUN(grid_with_duplicates);
-    RUN(points_on_cell_borders);
-    RUN(single_point);
-    RUN(all_coincident);
-    RUN(line_and_plane);
-    RUN(thin_grid_2p5d);
-    RUN(queries_one_metre_away);
-    RUN(few_cells_allowed);
+    CASES(RUN_PLAIN)
     RUN(build_errors);
+    RUN(safe_radii_attach_errors);
+    CASES(RUN_SAFE)
     CHECK_EXIT();
 }

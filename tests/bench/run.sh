@@ -1,0 +1,49 @@
+#!/usr/bin/env bash
+# `make bench`: builds and runs the benchmarks against the libraries in $BUILD.
+#  - tests/bench/bench_nn.cpp: the nearest-neighbour engine vs brute force vs Debian's nanoflann
+#    (the header is used here only, never in the product). Built with -DHAVE_RIDGE once core/ridge.c exists.
+#  - any other tests/bench/bench_*.c: plain C programs linked like the tests.
+# Exits non-zero when a benchmark fails to build or reports a wrong result.
+set -u
+cd "$(dirname "$0")/../.." || exit 2
+BUILD=${BUILD:-build}
+out="$BUILD/bench"
+mkdir -p "$out"
+libs="$BUILD/libboard.a $BUILD/libhal.a $BUILD/libhost.a $BUILD/libcore.a"
+for l in $libs; do
+    [ -f "$l" ] || { echo "bench: $l missing (run make first)" >&2; exit 2; }
+done
+pkgs="libmodbus libgpiod liblzf inih"
+pkg_libs=$(pkg-config --libs $pkgs 2>/dev/null)
+pkg_cflags=$(pkg-config --cflags $pkgs 2>/dev/null)
+status=0
+
+if [ ! -f /usr/include/nanoflann.hpp ]; then
+    echo "bench: /usr/include/nanoflann.hpp missing: sudo apt-get install libnanoflann-dev" >&2
+    status=1
+else
+    ridge_def=""
+    [ -f core/ridge.c ] && ridge_def="-DHAVE_RIDGE"
+    echo "== bench_nn"
+    if ${CXX:-g++} -std=c++14 -O2 -Wall -Wextra $ridge_def -o "$out/bench_nn" tests/bench/bench_nn.cpp \
+        -Wl,--start-group $libs -Wl,--end-group $pkg_libs -lm; then
+        "$out/bench_nn" || status=1
+    else
+        echo "bench: bench_nn did not build" >&2
+        status=1
+    fi
+fi
+
+for src in tests/bench/bench_*.c; do
+    [ -f "$src" ] || continue
+    name=$(basename "$src" .c)
+    echo "== $name"
+    if ${CC:-cc} -std=c11 -O2 -g -D_DEFAULT_SOURCE $pkg_cflags -o "$out/$name" "$src" \
+        -Wl,--start-group $libs -Wl,--end-group $pkg_libs -lm -lpthread; then
+        "$out/$name" || status=1
+    else
+        echo "bench: $name did not build" >&2
+        status=1
+    fi
+done
+exit $status
