@@ -394,7 +394,7 @@ static void errors_ply(void) {
     CHECK(expect_error("txt_a.ply", SCAN_FMT_AUTO, "line 8", "not a number: 'two'"));
     put_text("list.ply", "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\nproperty float z\n"
                          "element face 1\nproperty list uchar int vertex_indices\nend_header\n1 2 3\n5e64 1 2\n");
-    CHECK(expect_error("list.ply", SCAN_FMT_AUTO, "line 10", "list length '5e64' is not an integer in 0..255"));
+    CHECK(expect_error("list.ply", SCAN_FMT_AUTO, "line 11", "list length '5e64' is not an integer in 0..255"));
     put_text("nohdr.ply", "ply\nformat ascii 1.0\nelement vertex 1\n");
     CHECK(expect_error("nohdr.ply", SCAN_FMT_AUTO, "line 3", "no end_header"));
     put_text("magic.ply", "plx\n");
