@@ -79,7 +79,7 @@ static float profile_at(const ridge_template *t, float y, float *slope) {
 // Mean distance from the footprint's scan points (every stride-th subset point) to the template profile,
 // each capped at r_max; r_max when no scan point lies under the template.
 static float footprint_term(const fit_state *st, const pose *ps, const ridge_template *t,
-                            const float v[FIT_PARAMS_MAX], uint32_t nsub, uint32_t *count_out) {
+                            const float v[FIT_PARAMS_MAX], uint32_t nsub, bool squared, uint32_t *count_out) {
     const bins *b = st->scan;
     float half_len = 0.5f * v[FIT_LEN], half_a = 0.5f * v[FIT_A];
     float L2 = half_len > 0.0f ? 2.0f * half_len * half_len : 1.0f; // (len^2)/2
@@ -100,11 +100,28 @@ static float footprint_term(const fit_state *st, const pose *ps, const ridge_tem
         float slope;
         float dz = fm_absf(l[2] - zc - profile_at(t, ly, &slope));
         float d = dz / fm_sqrtf(1.0f + slope * slope);
-        sum += fm_minf(d, st->r_max);
+        d = fm_minf(d, st->r_max);
+        sum += squared ? d * d : d;
         count++;
     }
     *count_out = count;
-    return count ? sum / (float)count : st->r_max;
+    return count ? sum / (float)count : (squared ? st->r_max * st->r_max : st->r_max);
+}
+
+core_err fit_footprint_ms(fit_state *st, const float v[FIT_PARAMS_MAX], uint32_t m, float *ms, uint32_t *count) {
+    float c, M;
+    uint32_t buf;
+    core_err e = fit_evaluate(st, v, m, 0u, &c, &M, &buf);
+    if (e != CORE_OK) return e;
+    if (!(c < FIT_COST_INFEASIBLE)) {
+        *ms = -1.0f;
+        *count = 0;
+        return CORE_OK;
+    }
+    pose ps;
+    fit_pose_of(&st->ref, v, &ps);
+    *ms = footprint_term(st, &ps, &st->tmpl[buf], v, st->sub_n, true, count);
+    return CORE_OK;
 }
 
 void fit_accept_buffer(fit_state *st, uint32_t buf) { st->tcur = buf & 1u; }
@@ -155,7 +172,7 @@ core_err fit_evaluate(fit_state *st, const float v[FIT_PARAMS_MAX], uint32_t m, 
     float c = mean;
     if (nsub > 0u && st->guard_weight > 0.0f) {
         uint32_t count;
-        c += st->guard_weight * st->stages[st->stage].guard * footprint_term(st, &ps, t, v, nsub, &count);
+        c += st->guard_weight * st->stages[st->stage].guard * footprint_term(st, &ps, t, v, nsub, false, &count);
     }
     *M = mean;
     *cost = c;

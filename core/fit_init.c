@@ -608,7 +608,8 @@ core_err fit_init_auto(fit_state *st) {
         if (!ext || fm_absf(d) < thresh) continue;
         fit_candidate c;
         if (!make_candidate(st, &g, k, med, d, &c)) continue;
-        if (c.w0 < st->spacing) continue; // a spike, not a ridge
+        if (c.w0 < st->spacing) continue;             // a spike, not a ridge
+        if (c.w0 > 0.5f * st->extent) continue;       // the base's own shape, not a ridge
         float sag = st->prof_cnt[0];
         (void)sag;
         st->cand[st->cand_n++] = c;

@@ -18,6 +18,9 @@ void fit_shape_of(const fit_state *st, const float v[FIT_PARAMS_MAX], ridge_shap
 // or a ridge_sample error.
 core_err fit_evaluate(fit_state *st, const float v[FIT_PARAMS_MAX], uint32_t m, uint32_t nsub,
                       float *cost, float *M, uint32_t *buf);
+// Mean squared (capped) distance from the footprint's scan points (whole subset) to T(v), and how many
+// there are (one evaluation). *ms < 0 when v is infeasible.
+core_err fit_footprint_ms(fit_state *st, const float v[FIT_PARAMS_MAX], uint32_t m, float *ms, uint32_t *count);
 // Marks buffer buf as the current sample (after an accepted move).
 void fit_accept_buffer(fit_state *st, uint32_t buf);
 // Builds a rotation whose columns are axis (x), normal x axis (y), normal (z); axis made orthogonal.

@@ -2,11 +2,11 @@
 // trimmed M, rms; D with the footprint part H(S_f, T); points_used = |S_f|), the contract's h and w
 // measured on the fitted profile (ridge_measure), the pose in the scan frame, and the uncertainty.
 //
-// Uncertainty of h and w: treat the template-to-scan distances as residuals r_i with variance
-// sigma^2 ~ rms^2 = R(p) = mean r_i^2. Near the optimum R(p) ~ R0 + R''/2 (p - p0)^2, and for least
+// Uncertainty of h and w: treat the distances from the scan points under the template (footprint) to
+// the template surface as residuals r_i with variance sigma^2 ~ R(p) = mean r_i^2. Near the optimum R(p) ~ R0 + R''/2 (p - p0)^2, and for least
 // squares over N independent residuals Var(p) = 2 sigma^2 / (N R''). R'' comes from central second
 // differences of R at +-delta (delta = 5% or 10% of the value); N is the number of independent samples, the
-// smaller of the template points and the scan points under the template. This is the 1-D (other
+// footprint points of the scan subset. This is the 1-D (other
 // parameters held) estimate: it ignores correlations, so it is a lower bound, but it scales correctly
 // with noise (rms) and with point count. Steps of 5%, then 10%; undetermined (R'' <= 0 at both):
 // sigma = |value| is reported.
@@ -16,6 +16,7 @@
 
 #define FIT_NOISE_K_FIT 4.0f // a fitted |h| within this many noise sigmas is no ridge
 #define FIT_SIGMA_K 3.0f     // nor one within this many of its own uncertainty
+#define FIT_FOLLOW_MAX 0.3f  // nor one whose footprint rms residual exceeds this fraction of |h|
 
 void fit_params_of(const fit_state *st, const pose *p, const float intr[FIT_PARAMS_MAX], fit_params *out) {
     for (uint32_t k = 0; k < 3u; k++) {
@@ -26,6 +27,13 @@ void fit_params_of(const fit_state *st, const pose *p, const float intr[FIT_PARA
     out->h = intr[FIT_H], out->w = intr[FIT_W], out->a = intr[FIT_A], out->len = intr[FIT_LEN];
     out->c1[0] = intr[FIT_C1Y], out->c1[1] = intr[FIT_C1Z];
     out->c3[0] = intr[FIT_C3Y], out->c3[1] = intr[FIT_C3Z];
+}
+
+// Mean squared distance of the footprint's scan points to T(v) (one evaluation): a point-to-surface
+// residual, free of the template-to-point spacing floor that M and rms carry.
+static core_err fp_ms_at(fit_state *st, const float v[FIT_PARAMS_MAX], uint32_t m, float *out) {
+    uint32_t count;
+    return fit_footprint_ms(st, v, m, out, &count);
 }
 
 // Mean squared capped distance of T(v) with m points (one evaluation).
@@ -55,9 +63,9 @@ static float sigma_of(fit_state *st, float v[FIT_PARAMS_MAX], uint32_t p, float 
         float d = fm_maxf((attempt ? 0.1f : 0.05f) * fm_absf(x0), st->base_tol[p] * 4.0f);
         float Rp, Rm;
         v[p] = x0 + d;
-        *e = rms2_at(st, v, st->m_full, &Rp);
+        *e = fp_ms_at(st, v, st->m_full, &Rp);
         v[p] = x0 - d;
-        if (*e == CORE_OK) *e = rms2_at(st, v, st->m_full, &Rm);
+        if (*e == CORE_OK) *e = fp_ms_at(st, v, st->m_full, &Rm);
         v[p] = x0;
         if (*e != CORE_OK) return -1.0f;
         if (Rp < 0.0f || Rm < 0.0f) continue;
@@ -114,10 +122,14 @@ core_err fit_finalise(fit_state *st) {
     fit_shape_of(st, v, &s);
     float hm = 0.0f, wm = 0.0f;
     core_err me = ridge_measure(&s, &hm, &wm);
-    // Uncertainty (4 evaluations).
-    float n_eff = (float)(used < mt ? used : mt);
-    if (n_eff < 1.0f) n_eff = 1.0f;
-    core_err se = CORE_OK;
+    // Uncertainty (up to 9 evaluations) from the footprint residuals; N = footprint points of the
+    // subset (the independent samples the residual is taken over).
+    uint32_t fp_count = 0;
+    float F0;
+    core_err se = fit_footprint_ms(st, v, m, &F0, &fp_count);
+    if (se != CORE_OK) return se;
+    float n_eff = (float)(fp_count ? fp_count : 1u);
+    R0 = F0 > 0.0f ? F0 : 0.0f;
     float sh = sigma_of(st, v, FIT_H, R0, n_eff, &se);
     bool h_determined = se == CORE_OK && sh >= 0.0f;
     r->h_sigma = h_determined ? sh * (v[FIT_H] != 0.0f ? fm_absf(hm / v[FIT_H]) : 1.0f) : fm_absf(hm);
@@ -131,6 +143,12 @@ core_err fit_finalise(fit_state *st) {
     r->spacing = st->spacing;
     r->candidates = st->cand_n;
     if (me != CORE_OK) return CORE_ERR_NO_RIDGE;
+    // A "ridge" as wide as the scan, or taller than the scan's height span, is the base itself.
+    if (wm > 0.5f * st->extent || fm_absf(hm) > 1.5f * st->zspan + st->spacing) return CORE_ERR_NO_RIDGE;
+    // A ridge is sampled across by a few points; narrower than two spacings is a spike or a gap.
+    if (wm < 2.0f * st->spacing) return CORE_ERR_NO_RIDGE;
+    // Nor is a template the scan under it does not follow: surface residuals comparable to h.
+    if (fm_sqrtf(R0) > FIT_FOLLOW_MAX * fm_absf(hm)) return CORE_ERR_NO_RIDGE;
     // An undetermined sigma (flat objective in h at the optimum) alone does not make it no ridge.
     float floor_h = fm_maxf(FIT_NOISE_K_FIT * st->noise_sigma, h_determined ? FIT_SIGMA_K * r->h_sigma : 0.0f);
     if (fm_absf(hm) <= floor_h) return CORE_ERR_NO_RIDGE;
