@@ -7,7 +7,8 @@ cd "$(dirname "$0")/.." || exit 2
 limit=${TEST_TIMEOUT:-600}
 filter=${1:-}
 pass=0 fail=0 skip=0
-log=build/test-logs
+B=${BUILD:-build}
+log=$B/test-logs
 mkdir -p "$log"
 run_one() {
     local name=$1; shift
@@ -27,7 +28,7 @@ run_one() {
         fail=$((fail + 1))
     fi
 }
-for t in build/tests/test_*; do
+for t in "$B"/tests/test_*; do
     [ -x "$t" ] || continue
     n=$(basename "$t")
     case "$n" in *"$filter"*) ;; *) continue ;; esac

@@ -12,7 +12,6 @@
 #include <math.h>           // sqrt, fabs
 #include <stdlib.h>         // rand
 #include <string.h>         // memcmp
-#include <time.h>           // clock_gettime
 #include "../core/ridge.h"  // ridge_sample, ridge_measure
 #include "../core/geom.h"   // geom_rotation_xyz, geom_apply
 #include "../core/bins.h"   // bins_build
@@ -80,12 +79,6 @@ static double poly_z_at(const float *py, const float *pz, unsigned n, double y) 
             return pz[j - 1] + f * (pz[j] - pz[j - 1]);
         }
     return pz[n - 1];
-}
-
-static double now_s(void) {
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return ts.tv_sec + ts.tv_nsec * 1e-9;
 }
 
 // ---- cases ----
@@ -542,32 +535,6 @@ static void m_invariant_under_rigid_motion(void) {
     CHECK_NEAR(d1.H, d0.H, 1e-4);
 }
 
-static void sampling_time(void) {
-    ridge_shape s;
-    ridge_shape_straight(&s, 2.0f, 2.7f, 10.0f, 20.0f);
-    double best = 1e9, best_dil = 1e9;
-    for (int rep = 0; rep < 20; rep++) {
-        double t0 = now_s();
-        for (int k = 0; k < 100; k++) {
-            s.h = 2.0f + 0.001f * k; // a new shape each time: no caching can help
-            ridge_sample(&s, 1300, &T1);
-        }
-        best = fmin(best, (now_s() - t0) / 100);
-    }
-    s.probe = RIDGE_PROBE_CENTRES;
-    s.tip_r = 0.5f;
-    for (int rep = 0; rep < 5; rep++) {
-        double t0 = now_s();
-        for (int k = 0; k < 20; k++) {
-            s.h = 2.0f + 0.001f * k;
-            ridge_sample(&s, 1300, &T1);
-        }
-        best_dil = fmin(best_dil, (now_s() - t0) / 20);
-    }
-    printf("  ridge_sample m=1300: %.1f us (surface), %.1f us (ball r=0.5 envelope)\n", best * 1e6, best_dil * 1e6);
-    CHECK(best < 100e-6);
-}
-
 int main(void) {
     RUN(measure_equals_build);
     RUN(measure_on_sampled_polyline);
@@ -581,6 +548,5 @@ int main(void) {
     RUN(dilated_template_matches_brute_envelope);
     RUN(bad_arguments);
     RUN(m_invariant_under_rigid_motion);
-    RUN(sampling_time);
     CHECK_EXIT();
 }

@@ -19,6 +19,40 @@ static fit_state fit;
 #endif
 volatile float image_sink;
 
+// GCC requires memcpy, memset, memmove and memcmp from every freestanding environment (it emits calls
+// to them for struct copies and zeroing). A board's runtime supplies them; so does this image, in the
+// simplest form, so that the link below needs libgcc and nothing else.
+void *memcpy(void *restrict d, const void *restrict s, unsigned int n);
+void *memset(void *d, int c, unsigned int n);
+void *memmove(void *d, const void *s, unsigned int n);
+int memcmp(const void *a, const void *b, unsigned int n);
+void *memcpy(void *restrict d, const void *restrict s, unsigned int n) {
+    unsigned char *o = d;
+    const unsigned char *i = s;
+    while (n--) *o++ = *i++;
+    return d;
+}
+void *memset(void *d, int c, unsigned int n) {
+    unsigned char *o = d;
+    while (n--) *o++ = (unsigned char)c;
+    return d;
+}
+void *memmove(void *d, const void *s, unsigned int n) {
+    unsigned char *o = d;
+    const unsigned char *i = s;
+    if (o < i)
+        while (n--) *o++ = *i++;
+    else
+        while (n--) o[n] = i[n];
+    return d;
+}
+int memcmp(const void *a, const void *b, unsigned int n) {
+    const unsigned char *x = a, *y = b;
+    for (; n; n--, x++, y++)
+        if (*x != *y) return *x - *y;
+    return 0;
+}
+
 _Noreturn void core_assert_fail(const char *file, int line, const char *expr) {
     (void)file;
     (void)line;
@@ -48,6 +82,14 @@ void image_entry(void) {
     (void)dist_template_to_scan(&scan_bins, &q, &st);
     image_sink = st.M + bins_nearest(&scan_bins, 1.0f, 2.0f, 3.0f, 1e30f, 0);
 #ifdef IMAGE_WITH_FIT
-    image_sink += (float)sizeof fit;
+    {
+        fit_config cfg;
+        fit_result res;
+        fit_config_default(&cfg);
+        if (fit_begin(&fit, &cfg, &scan_bins) == CORE_OK)
+            while (fit_step(&fit, 64u) == FIT_RUNNING) {
+            }
+        if (fit_get_result(&fit, &res) == CORE_OK) image_sink += res.h + res.w;
+    }
 #endif
 }
