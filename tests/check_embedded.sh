@@ -53,7 +53,10 @@ if [ "$fail" -eq 0 ]; then
     arm-none-eabi-size "$out/core-m4.elf" | sed 's/^/  /'
     read -r text data bss _ < <(arm-none-eabi-size "$out/core-m4.elf" | tail -1)
     cap=$(printf '#include "core/config.h"\nCLOUD_POINTS_MAX\n' | cc -E -P -I. - | tail -1 | tr -d 'u')
-    store=$(arm-none-eabi-nm -S "$out/core-m4.elf" | awk '$4=="scan"||$4=="scan_cells"||$4=="scan_bins"{s+=strtonum("0x"$2)} END{print s}')
+    store=0
+    for sz in $(arm-none-eabi-nm -S "$out/core-m4.elf" | awk '$4=="scan"||$4=="scan_cells"||$4=="scan_bins"{print $2}'); do
+        store=$((store + 16#$sz))
+    done
     echo "  scan store (cloud + bins): $store bytes for CLOUD_POINTS_MAX = $cap points: $(( store / cap )) bytes per scan point"
     echo "  all static state (store, template, fit): $((data + bss)) bytes: $(( (data + bss) / cap )) bytes per scan point"
     echo "check-embedded: OK (no allocation, no stdio, no libm, no double helpers; links against libgcc only)"
