@@ -33,7 +33,7 @@ typedef struct rsim_bus {
 
 // Opens the link. 0, or -1 with bus->err set.
 int rsim_bus_open(rsim_bus *bus);
-// Closes and reopens (after a dropped link); tries up to `tries` times. 0 / -1.
+// Closes and reopens (after a dropped link); tries up to `tries` times, 100 ms apart. 0 / -1.
 int rsim_bus_reopen(rsim_bus *bus, int tries);
 void rsim_bus_close(rsim_bus *bus);
 // Register access: 0, or -1 with bus->err and bus->last_exception set.

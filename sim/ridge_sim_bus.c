@@ -4,6 +4,7 @@
 #include <errno.h>       // errno
 #include <stdio.h>       // snprintf
 #include <string.h>      // strerror
+#include <time.h>        // nanosleep
 #include <modbus.h>      // modbus_new_tcp, modbus_read_registers
 #include "ridge_sim.h"   // rsim_bus
 
@@ -53,9 +54,13 @@ void rsim_bus_close(rsim_bus *bus) {
 
 int rsim_bus_reopen(rsim_bus *bus, int tries) {
     rsim_bus_close(bus);
-    for (int i = 0; i < tries; i++)
+    for (int i = 0; i < tries; i++) {
         if (rsim_bus_open(bus) == 0)
             return 0;
+        // A controller retries a lost link at a steady pace (a restarting board needs a moment).
+        struct timespec ts = {0, 100 * 1000000L};
+        nanosleep(&ts, NULL);
+    }
     return -1;
 }
 

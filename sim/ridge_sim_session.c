@@ -71,7 +71,7 @@ static int board_refused(rsim_bus *bus, const char *doing) {
 
 static int link_lost(rsim_bus *bus, const char *doing) {
     fprintf(stderr, "ridge-sim: %s: %s\n", doing, bus->err);
-    if (rsim_bus_reopen(bus, 20) != 0) {
+    if (rsim_bus_reopen(bus, 50) != 0) {
         fprintf(stderr, "ridge-sim: %s: the link did not come back: %s\n", doing, bus->err);
         return RSIM_UNREACHABLE;
     }
@@ -392,7 +392,10 @@ int rsim_session(rsim_bus *bus, const rsim_opts *o, const float *xyz, uint32_t n
     }
     if (n > cap)
         fprintf(stderr, "ridge-sim: warning: %u points, the board holds at most %u: expect a refusal\n", n, cap);
-    if ((rc = command(bus, CMD_CLEAR_POINTS, "clearing the points")) != 0)
+    // Every cycle starts from the board's configured defaults plus this run's options, so one
+    // client's settings never leak into the next inspection.
+    if ((rc = command(bus, CMD_CLEAR_POINTS, "clearing the points")) != 0 ||
+        (rc = command(bus, CMD_LOAD_DEFAULTS, "loading the default parameters")) != 0)
         return rc;
     double u0 = now_ms();
     if ((rc = upload(bus, o, xyz, n, BATCH_POINTS_MAX)) != 0)
