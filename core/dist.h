@@ -29,7 +29,7 @@ typedef struct dist_query {
 } dist_query;
 
 // T -> S distances. The template points must be in the scan bins' frame (the cloud's stored,
-// re-centred coordinates). M_trim is weighted like M. All sums are compensated.
+// re-centred coordinates). M_trim is weighted like M. Sums are blocked and compensated (a few ulp).
 // @retval CORE_OK
 // @retval CORE_ERR_ARG    NULL pointers, trim outside [0, 1), trim > 0 without scratch, negative weight,
 //                         all weights zero
