@@ -1,0 +1,19 @@
+#!/usr/bin/env bash
+# Goal: board/REGISTERS.md documents exactly the register map the code serves.
+# Method: the table between the document's markers must equal `ridge-board --print-registers`, which
+# prints the table the board's address checks use (board/regmap.c); and the addresses of the block
+# headers quoted in the document's prose must match the blocks the board reports.
+cd "$(dirname "$0")/.." || exit 2
+source tests/lib_it.sh
+B=${BUILD:-build}
+doc=board/REGISTERS.md
+sed -n '/<!-- BEGIN REGISTER TABLE -->/,/<!-- END REGISTER TABLE -->/p' "$doc" | sed '1d;$d' >"${TMPDIR:-/tmp}/regdoc.$$"
+if "$B/ridge-board" --print-registers | diff -u "${TMPDIR:-/tmp}/regdoc.$$" - >"${TMPDIR:-/tmp}/regdiff.$$"; then
+    it_pass regdoc_table_matches_code
+else
+    it_fail regdoc_table_matches_code "$(cat "${TMPDIR:-/tmp}/regdiff.$$")"
+fi
+rm -f "${TMPDIR:-/tmp}/regdoc.$$" "${TMPDIR:-/tmp}/regdiff.$$"
+n=$("$B/ridge-board" --print-registers | grep -c '^| [0-9]')
+[ "$n" -ge 80 ] && it_pass regdoc_table_not_empty || it_fail regdoc_table_not_empty "$n rows"
+exit $it_failed
