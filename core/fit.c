@@ -91,6 +91,7 @@ static core_err begin_from_params(fit_state *st, const fit_params *p) {
     float h = fm_absf(p->h), w = p->w;
     st->r_max = fm_maxf(fm_maxf(3.0f * h, 2.0f * w), 4.0f * st->spacing);
     if (st->cfg.strategy == FIT_STRATEGY_AUTO || st->cfg.strategy == FIT_STRATEGY_D) st->guard_weight = 1.0f;
+    else st->r_max = 2.0f * st->extent; // A-C: the paper's plain M, uncapped in effect
     return CORE_OK;
 }
 
