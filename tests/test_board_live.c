@@ -1,0 +1,284 @@
+// Goal: the board's answers to every class of bad request are the documented Modbus exceptions with
+// the documented ERROR_CODE / ERROR_DETAIL, nothing refused changes the points or the result, writes
+// while fitting answer 06, two interleaved clients and a half-frame client do not disturb it, and
+// Modbus is answered within a few milliseconds while a fit runs (the latency is measured and printed).
+// Method: spawn build/ridge-board (BUILD env) on 127.0.0.1 with an ephemeral port read from its
+// "listening on" line (no sleeps as synchronisation), then speak to it with libmodbus clients and
+// raw sockets; the scan is the shipped replica region, uploaded like ridge-sim does.
+#include <arpa/inet.h>     // inet_pton
+#include <errno.h>         // errno
+#include <math.h>          // NAN
+#include <signal.h>        // kill
+#include <stdlib.h>        // getenv
+#include <sys/socket.h>    // socket
+#include <sys/wait.h>      // waitpid
+#include <time.h>          // clock_gettime
+#include <unistd.h>        // fork, execl
+#include <modbus.h>        // modbus_new_tcp
+#include "../board/regmap.h" // REG_*
+#include "check.h"         // RUN, CHECK
+
+static pid_t board_pid;
+static int board_port;
+static float scan_xyz[3 * 4000];
+static uint32_t scan_n;
+
+static double now_ms(void) {
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return ts.tv_sec * 1e3 + ts.tv_nsec / 1e6;
+}
+
+static int board_spawn(void) {
+    const char *b = getenv("BUILD") ? getenv("BUILD") : "build";
+    char exe[512];
+    snprintf(exe, sizeof exe, "%s/ridge-board", b);
+    int pfd[2];
+    if (pipe(pfd) != 0)
+        return -1;
+    board_pid = fork();
+    if (board_pid == 0) {
+        dup2(pfd[1], 1);
+        close(pfd[0]);
+        execl(exe, exe, "--listen", "127.0.0.1:0", (char *)NULL);
+        _exit(127);
+    }
+    close(pfd[1]);
+    FILE *f = fdopen(pfd[0], "r");
+    char line[256];
+    board_port = 0;
+    while (fgets(line, sizeof line, f)) { // the board's own line, no timing assumptions
+        char *c = strrchr(line, ':');
+        if (strstr(line, "listening on") && c) {
+            board_port = atoi(c + 1);
+            break;
+        }
+    }
+    return board_port > 0 ? 0 : -1;
+}
+
+static modbus_t *client(void) {
+    modbus_t *m = modbus_new_tcp("127.0.0.1", board_port);
+    if (!m || modbus_connect(m) != 0)
+        return NULL;
+    modbus_set_response_timeout(m, 2, 0);
+    return m;
+}
+
+static int exception_of(int rc) { return rc < 0 && errno > MODBUS_ENOBASE ? errno - MODBUS_ENOBASE : 0; }
+
+static uint16_t reg(modbus_t *m, int addr) {
+    uint16_t v = 0xFFFF;
+    modbus_read_registers(m, addr, 1, &v);
+    return v;
+}
+
+static uint32_t points_held(modbus_t *m) {
+    uint16_t v[2] = {0, 0};
+    modbus_read_registers(m, REG_POINT_COUNT, 2, v);
+    return reg_get_u32(v);
+}
+
+static int cmd(modbus_t *m, uint16_t code) {
+    uint16_t v[2] = {code, (uint16_t)(reg(m, REG_CMD_ACK_SEQ) + 1u)};
+    return modbus_write_registers(m, REG_CMD_CODE, 2, v);
+}
+
+static int batch(modbus_t *m, uint16_t seq, uint32_t first, uint32_t cnt) {
+    uint16_t r[122];
+    r[0] = seq;
+    r[1] = (uint16_t)cnt;
+    for (uint32_t i = 0; i < cnt; i++)
+        for (int k = 0; k < 3; k++)
+            reg_put_f32(r + 2 + 6 * i + 2 * k, scan_xyz[3 * (first + i) + k]);
+    return modbus_write_registers(m, REG_WINDOW_FIRST, (int)(2 + 6 * cnt), r);
+}
+
+static int upload_all(modbus_t *m) {
+    if (cmd(m, CMD_CLEAR_POINTS) < 0)
+        return -1;
+    uint16_t seq = 1;
+    for (uint32_t f = 0; f < scan_n; f += 20, seq++)
+        if (batch(m, seq, f, scan_n - f < 20 ? scan_n - f : 20) < 0)
+            return -1;
+    return 0;
+}
+
+static void load_scan(void) {
+    FILE *f = fopen("sim/scans/replica_cmm_region.xyz", "r");
+    char line[256];
+    scan_n = 0;
+    while (f && fgets(line, sizeof line, f) && scan_n < 4000) {
+        float x, y, z;
+        if (line[0] != '#' && sscanf(line, "%f %f %f", &x, &y, &z) == 3) {
+            scan_xyz[3 * scan_n] = x, scan_xyz[3 * scan_n + 1] = y, scan_xyz[3 * scan_n + 2] = z;
+            scan_n++;
+        }
+    }
+    if (f)
+        fclose(f);
+}
+
+static void set_vertical_probe(modbus_t *m) {
+    uint16_t v[4] = {0, 2, 0, 0};
+    reg_put_f32(v + 2, 0.5f);
+    CHECK(modbus_write_registers(m, REG_P_STRATEGY, 4, v) == 4);
+}
+
+static void test_bad_requests(void) {
+    modbus_t *m = client();
+    CHECK(m != NULL);
+    if (!m)
+        return;
+    uint16_t v[130];
+    uint8_t bits[8];
+    CHECK(exception_of(modbus_read_bits(m, 0, 1, bits)) == 1);
+    CHECK(reg(m, REG_ERROR_CODE) == ERR_BAD_FUNCTION && reg(m, REG_ERROR_DETAIL) == 1);
+    CHECK(exception_of(modbus_read_registers(m, 24, 1, v)) == 2);   // gap after identity
+    CHECK(exception_of(modbus_read_registers(m, 210, 20, v)) == 2); // spans status into nothing
+    CHECK(exception_of(modbus_read_registers(m, REG_WINDOW_FIRST, 2, v)) == 2);
+    CHECK(reg(m, REG_ERROR_CODE) == ERR_BAD_ADDRESS && reg(m, REG_ERROR_DETAIL) == REG_WINDOW_FIRST);
+    CHECK(exception_of(modbus_write_register(m, REG_R_H, 1)) == 2);
+    CHECK(exception_of(modbus_write_register(m, REG_WINDOW_FIRST, 1)) == 2); // FC06 on the window
+    // Unknown command: refused, sequence not consumed.
+    uint16_t ack = reg(m, REG_CMD_ACK_SEQ);
+    uint16_t c[2] = {77, (uint16_t)(ack + 1u)};
+    CHECK(exception_of(modbus_write_registers(m, REG_CMD_CODE, 2, c)) == 3);
+    CHECK(reg(m, REG_ERROR_CODE) == ERR_BAD_COMMAND && reg(m, REG_ERROR_DETAIL) == 77);
+    CHECK(reg(m, REG_CMD_ACK_SEQ) == ack);
+    // Points: upload, then every malformed batch is refused and the count stays.
+    CHECK(upload_all(m) == 0);
+    CHECK(points_held(m) == scan_n);
+    uint16_t last = reg(m, REG_BATCH_SEQ);
+    CHECK(exception_of(batch(m, (uint16_t)(last + 2u), 0, 20)) == 3); // gap
+    CHECK(reg(m, REG_ERROR_CODE) == ERR_SEQ_GAP && reg(m, REG_ERROR_DETAIL) == last + 1u);
+    uint16_t r[8] = {(uint16_t)(last + 1u), 2, 0, 0, 0, 0, 0, 0}; // N = 2 but only one point of data
+    CHECK(exception_of(modbus_write_registers(m, REG_WINDOW_FIRST, 8, r)) == 3);
+    CHECK(reg(m, REG_ERROR_CODE) == ERR_BAD_BATCH);
+    r[1] = 1;
+    reg_put_f32(r + 4, NAN);
+    CHECK(exception_of(modbus_write_registers(m, REG_WINDOW_FIRST, 8, r)) == 3);
+    CHECK(reg(m, REG_ERROR_CODE) == ERR_BAD_POINT);
+    CHECK(exception_of(modbus_write_registers(m, REG_WINDOW_FIRST + 2, 6, r + 2)) == 2); // not at 1000
+    CHECK(points_held(m) == scan_n && reg(m, REG_BATCH_SEQ) == last);
+    // Parameters: NaN, min > max, negative radius; none is stored.
+    uint16_t before[REG_PARAMS_COUNT], after[REG_PARAMS_COUNT], p[4];
+    modbus_read_registers(m, REG_PARAMS_FIRST, REG_PARAMS_COUNT, before);
+    reg_put_f32(p, NAN);
+    CHECK(exception_of(modbus_write_registers(m, REG_P_H_NOM, 2, p)) == 3);
+    CHECK(reg(m, REG_ERROR_CODE) == ERR_BAD_PARAM && reg(m, REG_ERROR_DETAIL) == REG_P_H_NOM);
+    uint16_t fl = PARAM_FLAG_H_BOUNDS;
+    reg_put_f32(p, 3.0f);
+    reg_put_f32(p + 2, 1.0f);
+    CHECK(modbus_write_registers(m, REG_P_H_LO, 4, p) == 4); // stored: flag off, so not yet a bound
+    CHECK(exception_of(modbus_write_registers(m, REG_P_FLAGS, 1, &fl)) == 3);
+    CHECK(reg(m, REG_ERROR_DETAIL) == REG_P_H_LO);
+    reg_put_f32(p, -1.0f);
+    CHECK(exception_of(modbus_write_registers(m, REG_P_TIP_R, 2, p)) == 3);
+    CHECK(exception_of(modbus_write_register(m, REG_P_STRATEGY, 9)) == 3);
+    modbus_read_registers(m, REG_PARAMS_FIRST, REG_PARAMS_COUNT, after);
+    CHECK(memcmp(before + 4, after + 4, 18 * 2) == 0); // h_nom .. flags untouched
+    CHECK(reg(m, REG_P_FLAGS) == 0);
+    CHECK(cmd(m, CMD_CLEAR_ERROR) == 2 && reg(m, REG_ERROR_CODE) == 0);
+    modbus_close(m);
+    modbus_free(m);
+}
+
+// Starts a fit and, while it runs: writes answer 06, reads keep answering (latency measured),
+// a second client interleaves, ABORT is not needed; then the result is latched once.
+static void test_fit_busy_and_latency(void) {
+    modbus_t *m = client(), *m2 = client();
+    CHECK(m && m2);
+    if (!m || !m2)
+        return;
+    CHECK(upload_all(m) == 0);
+    set_vertical_probe(m);
+    uint16_t rseq0 = reg(m, REG_STATUS_RESULT_SEQ), st[20], p[2];
+    CHECK(cmd(m, CMD_START_FIT) == 2);
+    reg_put_f32(p, 2.0f);
+    CHECK(exception_of(modbus_write_registers(m, REG_P_H_NOM, 2, p)) == 6);
+    CHECK(reg(m, REG_ERROR_CODE) == ERR_BUSY);
+    CHECK(exception_of(batch(m2, (uint16_t)(reg(m2, REG_BATCH_SEQ) + 1u), 0, 1)) == 6);
+    CHECK(exception_of(cmd(m2, CMD_CLEAR_POINTS)) == 6);
+    CHECK(exception_of(cmd(m2, CMD_START_FIT)) == 6);
+    double worst = 0, sum = 0;
+    int polls = 0;
+    double t0 = now_ms();
+    for (int i = 0; i < 100000 && now_ms() - t0 < 20000; i++) {
+        double q = now_ms();
+        modbus_t *c = (i & 1) ? m2 : m; // two clients interleaved
+        if (modbus_read_registers(c, REG_STATUS_FIRST, 20, st) != 20)
+            break;
+        double dt = now_ms() - q;
+        if (st[0] != STATE_FITTING)
+            break;
+        polls++;
+        sum += dt;
+        if (dt > worst)
+            worst = dt;
+    }
+    printf("  modbus answer time while fitting: %d polls, max %.3f ms, mean %.3f ms\n", polls, worst,
+           polls ? sum / polls : 0.0);
+    CHECK(polls > 5);
+    CHECK(worst < 10.0); // "within a few ms": one slice (~1 ms) plus the fit's start
+    CHECK(reg(m, REG_STATUS_RESULT_SEQ) == (uint16_t)(rseq0 + 1u));
+    CHECK(reg(m, REG_R_VERDICT) == VERDICT_PASS);
+    CHECK(points_held(m2) == scan_n);
+    uint16_t r1[REG_RESULT_COUNT], r2[REG_RESULT_COUNT];
+    CHECK(modbus_read_registers(m, REG_RESULT_FIRST, REG_RESULT_COUNT, r1) == (int)REG_RESULT_COUNT);
+    CHECK(modbus_read_input_registers(m2, REG_RESULT_FIRST, REG_RESULT_COUNT, r2) == (int)REG_RESULT_COUNT);
+    CHECK(memcmp(r1, r2, sizeof r1) == 0);
+    float h = reg_get_f32(r1 + (REG_R_H - REG_RESULT_FIRST));
+    CHECK(h > 1.9f && h < 2.3f);
+    modbus_close(m);
+    modbus_free(m);
+    modbus_close(m2);
+    modbus_free(m2);
+}
+
+// A client that sends half a frame and goes silent is dropped; the others keep being served.
+static void test_half_frame_client(void) {
+    int s = socket(AF_INET, SOCK_STREAM, 0);
+    struct sockaddr_in a = {.sin_family = AF_INET, .sin_port = htons((uint16_t)board_port)};
+    inet_pton(AF_INET, "127.0.0.1", &a.sin_addr);
+    CHECK(connect(s, (struct sockaddr *)&a, sizeof a) == 0);
+    const uint8_t half[] = {0, 1, 0, 0, 0, 6, 1, 3, 0}; // MBAP + FC03, then nothing
+    CHECK(write(s, half, sizeof half) == (ssize_t)sizeof half);
+    modbus_t *m = client();
+    CHECK(m != NULL);
+    double t0 = now_ms();
+    CHECK(m && reg(m, REG_MAGIC) == REGMAP_MAGIC_HI);
+    CHECK(now_ms() - t0 < 200.0);
+    char buf[16];
+    ssize_t n = read(s, buf, sizeof buf); // the board closes it: read returns 0 (EOF)
+    CHECK(n == 0);
+    close(s);
+    CHECK(m && points_held(m) == scan_n);
+    if (m) {
+        modbus_close(m);
+        modbus_free(m);
+    }
+}
+
+int main(void) {
+    load_scan();
+    if (scan_n < 100) {
+        printf("SKIP board_live: sim/scans/replica_cmm_region.xyz missing\n");
+        return 0;
+    }
+    signal(SIGPIPE, SIG_IGN);
+    if (board_spawn() != 0) {
+        printf("FAIL board_spawn: ridge-board did not report a listening port\n");
+        return 1;
+    }
+    RUN(test_bad_requests);
+    RUN(test_fit_busy_and_latency);
+    RUN(test_half_frame_client);
+    kill(board_pid, SIGTERM);
+    int status = 0;
+    waitpid(board_pid, &status, 0);
+    check_case_failed = !(WIFEXITED(status) && WEXITSTATUS(status) == 0);
+    printf("%s board_clean_exit\n", check_case_failed ? "FAIL" : "PASS");
+    check_total_failed += check_case_failed;
+    CHECK_EXIT();
+}
