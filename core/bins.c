@@ -209,10 +209,10 @@ static inline void bins_scan(const bins *b, uint32_t i0, uint32_t i1, float qx, 
     for (uint32_t i = i0; i < i1; i++) {
         float dx = X[i] - qx, dy = Y[i] - qy, dz = Z[i] - qz;
         float d2 = dx * dx + dy * dy + dz * dz;
-        if (d2 < bb) {
-            bb = d2;
-            bj = i;
-        }
+        // Branch-free (cmov, minss): which point wins is data-dependent and mispredicts otherwise.
+        const bool closer = d2 < bb;
+        bj = closer ? i : bj;
+        bb = closer ? d2 : bb;
     }
     *best2 = bb;
     *bi = bj;
