@@ -380,6 +380,8 @@ float bins_nearest(const bins *b, float qx, float qy, float qz, float r_max, uin
             s.bi = *hint;
         }
     }
+    // A hint whose safe ball holds q is the nearest point: the warm-started query ends here.
+    if (b->safe && s.bi != BINS_NO_HINT && s.best2 <= bins_safe_r2(b, s.bi)) return fm_sqrtf(s.best2);
     s.gx = (qx - b->lo[0]) * b->inv_cell[0];
     s.gy = (qy - b->lo[1]) * b->inv_cell[1];
     s.gz = (qz - b->lo[2]) * b->inv_cell[2];
@@ -388,8 +390,6 @@ float bins_nearest(const bins *b, float qx, float qy, float qz, float r_max, uin
     s.cz = (int32_t)bins_axis_index(s.gz, b->nz);
     // Rounding slack for this query: the grid's own plus a share of the query's magnitude.
     s.qs = b->slack + (fm_absf(qx) + fm_absf(qy) + fm_absf(qz)) * BINS_SLACK_REL;
-    // A hint whose safe ball holds q is the nearest point: the warm-started query ends here.
-    if (b->safe && s.bi != BINS_NO_HINT && s.best2 <= bins_safe_r2(b, s.bi)) return fm_sqrtf(s.best2);
     // The query's own cell next: usually it holds the nearest point or one close to it.
     const uint32_t own = ((uint32_t)s.cz * b->ny + (uint32_t)s.cy) * b->nx + (uint32_t)s.cx;
     bins_scan_cell(b, &s, own);

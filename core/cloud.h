@@ -29,14 +29,17 @@ void cloud_reset(cloud *c);
 // @retval CORE_ERR_CAPACITY  the store already holds CLOUD_POINTS_MAX points; nothing is stored
 core_err cloud_append(cloud *c, float x, float y, float z);
 
-// Computes the bounding box and re-centres the stored points on its centre (origin moves to match).
-// May be called again after more appends.
+// Computes the bounding box and re-centres the stored points on its centre (origin moves to match),
+// so stored |coordinates| <= half the extent. May be called again after more appends (each call
+// re-rounds the stored values once: origin + stored == input to a few ulp of the input).
 // @retval CORE_OK
 // @retval CORE_ERR_ARG    c is NULL
 // @retval CORE_ERR_EMPTY  no points
 core_err cloud_finalize(cloud *c);
 
-// Static RAM of the store per point at the configured capacity, for reports.
+// Static RAM of the store per point at the configured capacity, for reports: 12 bytes. With the scan's
+// grid (bins_storage, 2 bytes per point at the defaults) it is 14, and 15 with the optional safe
+// radii (bins_attach_safe, 1 byte per point): see BINS_BYTES_PER_POINT in bins.h.
 #define CLOUD_BYTES_PER_POINT (sizeof(float) * 3u)
 
 #endif

@@ -118,7 +118,7 @@ static pts template_posed(const pts &loc, int k, const float origin[3]) {
 }
 
 struct result {
-    double cold, warm, nano, brute; // ns per query
+    double cold, warm, plain, nano, brute; // ns per query (plain: cold without the safe radii)
     double build_bins, build_safe, build_nano; // ns per build
     uint32_t n, m, mismatches, nx, ny, nz;
     float cell;
@@ -214,9 +214,9 @@ static result run_size(const char *label, cloud *c, bins_storage *st, uint8_t *s
     // total / (evaluations * m).
     for (int k = 0; k < poses; k++) eval_engine(k, hints.data()); // hints from the walk itself
     const int rounds = 9;
-    r.cold = r.warm = r.nano = 1e300;
+    r.cold = r.warm = r.plain = r.nano = 1e300;
     for (int rd = 0; rd < rounds; rd++) {
-        uint64_t tc = 0, tw = 0, tnf = 0;
+        uint64_t tc = 0, tw = 0, tnf = 0, tp = 0;
         for (int k = 0; k < poses; k++) {
             uint64_t t0 = now_ns();
             eval_engine(k, nullptr);
@@ -225,12 +225,18 @@ static result run_size(const char *label, cloud *c, bins_storage *st, uint8_t *s
             uint64_t t2 = now_ns();
             eval_nano(k);
             uint64_t t3 = now_ns();
-            tc += t1 - t0, tw += t2 - t1, tnf += t3 - t2;
+            const uint8_t *safe_table = b.safe;
+            b.safe = nullptr;
+            eval_engine(k, nullptr);
+            b.safe = safe_table;
+            uint64_t t4 = now_ns();
+            tc += t1 - t0, tw += t2 - t1, tnf += t3 - t2, tp += t4 - t3;
         }
         const double per = (double)poses * m;
         r.cold = std::fmin(r.cold, (double)tc / per);
         r.warm = std::fmin(r.warm, (double)tw / per);
         r.nano = std::fmin(r.nano, (double)tnf / per);
+        r.plain = std::fmin(r.plain, (double)tp / per);
     }
     uint64_t t0;
     const int brute_evals = n > 10000 ? 2 : 8;
@@ -249,6 +255,8 @@ static void report(const char *what, const result &r) {
                 "nanoflann/engine %.1fx (warm %.1fx), brute/engine %.0fx (warm %.0fx); %s\n",
                 what, r.n, r.m, r.cold, r.warm, r.nano, r.brute, r.nano / r.cold, r.nano / r.warm,
                 r.brute / r.cold, r.brute / r.warm, r.mismatches ? "MISMATCH" : "exact");
+    std::printf("nn %s n=%u: without safe radii (bins only): %.0f ns/query, nanoflann/engine %.1fx\n", what, r.n,
+                r.plain, r.nano / r.plain);
     std::printf("nn %s n=%u: one M evaluation (m=%u): engine %.1f us, warm %.1f us, nanoflann %.1f us, brute %.0f us\n",
                 what, r.n, r.m, r.cold * r.m / 1e3, r.warm * r.m / 1e3, r.nano * r.m / 1e3, r.brute * r.m / 1e3);
     std::printf("nn %s n=%u: build: bins %.0f us (grid %ux%ux%u, cell %.3f mm) + safe radii %.0f us, nanoflann %.0f us; "
