@@ -37,10 +37,13 @@ typedef struct bins_storage {
 #define BINS_STORAGE_BYTES ((2u * BINS_CELLS_MAX + 1u) * 4u)
 #define BINS_BYTES_PER_POINT (12u + (BINS_STORAGE_BYTES + CLOUD_POINTS_MAX - 1u) / CLOUD_POINTS_MAX)
 
-// Builds the grid over n points: picks the cell size from the point density (a flat 2.5D scan gets
-// cells sized for its area, not its volume), then permutes x, y, z into cell order.
-// cell_size > 0 forces that cell size (grown if the cell count would exceed cells_max); 0 chooses.
-// The cell is grown (x1.25 steps) until nx*ny*nz <= cells_max and every axis <= BINS_AXIS_MAX.
+// Builds the grid over n points: picks the cell size from the point density, about
+// BINS_POINTS_PER_CELL points per occupied cell (a line by its length; a flat 2.5D set, thinner than
+// 8 such cells, by its area, with a single layer of cells across its thin axis: columns; otherwise by
+// volume), then permutes x, y, z into cell order (in place, American-flag counting sort, <= 2n swaps).
+// cell_size > 0 forces cubic cells of that size (grown if the cell count would exceed cells_max); 0 chooses.
+// The cell is grown (x1.05 steps) until nx*ny*nz <= cells_max and every axis <= BINS_AXIS_MAX.
+// Any point set works: one point, all coincident, a line or a plane give a grid of the right shape.
 // cell_start needs cells_max + 1 entries, cursor cells_max; b keeps pointers to all five arrays,
 // so they must outlive it. On an error nothing has been permuted.
 // @retval CORE_OK
@@ -69,8 +72,10 @@ core_err bins_attach_safe(bins *b, uint8_t *safe);
 // first upper bound (the paper's reuse between nearby p); out, the index of the nearest point found
 // (unchanged when the result is capped). A hint >= n (stale) is ignored; a far one only costs time.
 // A NaN or infinite query coordinate returns NaN. b must have been built (CORE_ASSERT).
-// Cost: the query's own cell, then Chebyshev shells of cells around it clipped to the ball of the
-// best distance so far, stopping when the next shell is farther than that distance.
+// Cost: with safe radii, a hint within its point's safe radius ends the query at once; otherwise the
+// query's own cell, then (its best point not safe) the cells meeting the ball of that distance; an
+// empty own cell starts Chebyshev shells of cells around it, clipped to the ball of the best so far,
+// stopping when the next shell is farther than that distance.
 float bins_nearest(const bins *b, float qx, float qy, float qz, float r_max, uint32_t *hint);
 
 // Brute-force nearest distance over the same points, the oracle for tests and benchmarks; rounds the
