@@ -51,6 +51,23 @@
 #define FIT_CANDIDATES_MAX 8u
 #endif
 
+// Fit: scan points the initialisation and the footprint measure look at (a fixed-stride subset of the
+// scan), bins of the across-ridge height profile of the initialisation's angle scan, cells of the
+// template's own grid (used once at the end for H(S_f, T)), and subset points a stage's footprint
+// list holds (the subset points near the template, gathered when the pose has moved far).
+#ifndef FIT_SUBSET_MAX
+#define FIT_SUBSET_MAX 4096u
+#endif
+#ifndef FIT_PROFILE_BINS_MAX
+#define FIT_PROFILE_BINS_MAX 256u
+#endif
+#ifndef FIT_TEMPLATE_CELLS_MAX
+#define FIT_TEMPLATE_CELLS_MAX 2048u
+#endif
+#ifndef FIT_FOOTPRINT_MAX
+#define FIT_FOOTPRINT_MAX 2048u
+#endif
+
 _Static_assert(CLOUD_POINTS_MAX >= 1u && CLOUD_POINTS_MAX <= 16777216u,
                "indices and float-exact counts need CLOUD_POINTS_MAX <= 2^24");
 _Static_assert(BINS_CELLS_MAX >= 1u, "the grid needs at least one cell");
@@ -58,5 +75,11 @@ _Static_assert((uint64_t)BINS_AXIS_MAX * BINS_AXIS_MAX * BINS_AXIS_MAX >= BINS_C
                "BINS_AXIS_MAX must allow BINS_CELLS_MAX cells");
 _Static_assert(TEMPLATE_POINTS_DEFAULT <= TEMPLATE_POINTS_MAX, "default template count over capacity");
 _Static_assert(RIDGE_PROFILE_SAMPLES_MAX >= 2u * RIDGE_PROFILE_CPS, "profile polyline too coarse");
+_Static_assert(FIT_SUBSET_MAX >= 64u && FIT_SUBSET_MAX <= TEMPLATE_POINTS_MAX,
+               "the fit's initialisation needs a subset of >= 64 points and uses template buffers as scratch");
+_Static_assert(FIT_PROFILE_BINS_MAX >= 16u, "the angle scan needs at least 16 profile bins");
+_Static_assert(FIT_TEMPLATE_CELLS_MAX >= 1u, "the template grid needs at least one cell");
+_Static_assert(FIT_FOOTPRINT_MAX >= 64u && FIT_FOOTPRINT_MAX <= FIT_SUBSET_MAX,
+               "the footprint list holds subset points: 64 ..FIT_SUBSET_MAX");
 
 #endif

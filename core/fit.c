@@ -40,6 +40,8 @@ static void start_stage(fit_state *st) {
     uint32_t m = (uint32_t)(sg->template_fraction * (float)st->m_full + 0.5f);
     if (m < 8u) m = 8u;
     if (m > st->m_full) m = st->m_full;
+    st->stage_surface = sg->surface_only && st->guard_weight > 0.0f && sg->scan_fraction > 0.0f;
+    if (st->stage_surface) m = FIT_SURFACE_M; // the profile polyline is all it needs
     if (m != st->stage_m)
         for (uint32_t i = 0; i < TEMPLATE_POINTS_MAX; i++) st->hints[i] = BINS_NO_HINT;
     st->stage_m = m;
@@ -90,6 +92,7 @@ static core_err begin_from_params(fit_state *st, const fit_params *p) {
     st->runs_n = 1;
     float h = fm_absf(p->h), w = p->w;
     st->r_max = fm_maxf(fm_maxf(3.0f * h, 2.0f * w), 4.0f * st->spacing);
+    st->ls_cap = fit_ls_cap(st, h);
     if (st->cfg.strategy == FIT_STRATEGY_AUTO || st->cfg.strategy == FIT_STRATEGY_D) st->guard_weight = 1.0f;
     else st->r_max = 2.0f * st->extent; // A-C: the paper's plain M, uncapped in effect
     return CORE_OK;
@@ -115,6 +118,8 @@ core_err fit_begin(fit_state *st, const fit_config *cfg, const bins *scan) {
     st->tcur = 0;
     st->tkey_valid[0] = st->tkey_valid[1] = false;
     st->guard_weight = 0.0f;
+    st->fp_valid = false;
+    st->stage_surface = false;
     st->run = 0;
     {
         uint8_t *r = (uint8_t *)&st->result;

@@ -36,23 +36,12 @@
 #include <stdbool.h> // bool
 #include <stdint.h>  // uint32_t, uint64_t
 #include "bins.h"    // bins
-#include "config.h"  // FIT_PARAMS_MAX, FIT_STAGES_MAX, FIT_TRACE_MAX, FIT_CANDIDATES_MAX, TEMPLATE_POINTS_MAX
+#include "config.h"  // FIT_SUBSET_MAX, FIT_PARAMS_MAX, FIT_STAGES_MAX, FIT_TRACE_MAX, FIT_CANDIDATES_MAX, TEMPLATE_POINTS_MAX
 #include "err.h"     // core_err
 #include "geom.h"    // pose
 #include "ridge.h"   // ridge_template, ridge_probe
 
-// Scan points the initialisation and the footprint guard look at (a fixed stride subset of the scan).
-#ifndef FIT_SUBSET_MAX
-#define FIT_SUBSET_MAX 4096u
-#endif
-// Bins of the across-ridge height profile in the initialisation's angle scan.
-#ifndef FIT_PROFILE_BINS_MAX
-#define FIT_PROFILE_BINS_MAX 256u
-#endif
-// Cells of the template's own grid, used once at the end for H(S_f, T) (the footprint part of D).
-#ifndef FIT_TEMPLATE_CELLS_MAX
-#define FIT_TEMPLATE_CELLS_MAX 2048u
-#endif
+// Capacities (core/config.h): FIT_SUBSET_MAX, FIT_PROFILE_BINS_MAX, FIT_TEMPLATE_CELLS_MAX, FIT_FOOTPRINT_MAX.
 
 typedef enum fit_param {
     FIT_TX = 0, FIT_TY, FIT_TZ, FIT_RX, FIT_RY, FIT_RZ, // pose moves, local frame (see above)
@@ -96,7 +85,9 @@ const char *fit_stop_name(fit_stop s);
 // returned by fit_get_params.
 typedef struct fit_params {
     float axis_point[3]; // template origin: where the centre line meets the base, mid-length
-    float axis_dir[3];   // unit, along the ridge (local x)
+    float axis_dir[3];   // unit, along the ridge (local x); reported (fit_get_params, fit_result) with
+                         // its largest-magnitude component positive (ties: the first of x, y, z), so
+                         // the same ridge always gets the same sign (the ends c1, c3 swap accordingly)
     float normal[3];     // unit, base normal from base towards crest (local z); made orthogonal to axis_dir
     float h, w;          // ridge_shape profile parameters (not the measured h, w: see fit_result)
     float a, len;        // total width across, length along
@@ -141,6 +132,8 @@ typedef struct fit_stage {
     uint32_t evals_max;       // stage budget; running out forces the next stage
     float time_fraction;      // stage timeout as a fraction of cfg.time_us_max (0: none; none when
                               // the fit has no time budget); forces the next stage, as in the paper
+    bool surface_only;        // objective: the footprint's orthogonal least squares alone, no M (AUTO's
+                              // and D's refinement; needs scan_fraction > 0 and the footprint guard on)
 } fit_stage;
 
 // The stage table of a strategy (count written to *n). Never NULL for a valid strategy.

@@ -1,4 +1,7 @@
 // The objective: parameters -> (cached) template sample -> pose -> distances to the scan.
+// Stages marked surface_only (AUTO's refinement) minimise instead the mean squared orthogonal
+// distance from the footprint's scan points to the template profile (capped at ls_cap: outliers),
+// which has no point-spacing floor and no bumps at sub-spacing scale, unlike the point-to-point M.
 // M is the paper's eq. 4 (plain mean over template points of the capped nearest distance, warm-started
 // from each point's previous nearest: the reuse between nearby p of section 7). AUTO adds the footprint
 // guard F: the mean distance from the scan points lying under the template (its footprint S_f) to
@@ -9,6 +12,9 @@
 
 // Binary search steps over the profile polyline: 2^16 > RIDGE_PROFILE_SAMPLES_MAX.
 #define FIT_PROFILE_SEARCH_STEPS 16u
+// The foot band the least squares leaves out, as fractions of |h| above the base.
+#define FIT_FOOT_LO 0.04f
+#define FIT_FOOT_HI 0.25f
 
 void fit_pose_of(const pose *ref, const float v[FIT_PARAMS_MAX], pose *out) {
     float D[9];
@@ -58,28 +64,117 @@ static bool intrinsics_equal(const float a[FIT_PARAMS_MAX], const float b[FIT_PA
     return true;
 }
 
-// Height of the profile polyline at y, and its slope there (flat continuation beyond the ends).
-static float profile_at(const ridge_template *t, float y, float *slope) {
+// Orthogonal distance in the local (y, z) plane from (y, z) to the profile polyline (flat
+// continuation beyond its ends): the segment under y first, then a walk outwards on both sides that
+// stops once a segment's nearer end is farther across than the best distance so far (no segment
+// beyond can be nearer), so it is exact and usually visits a few segments. Bounded by prof_n.
+static float profile_distance(const ridge_template *t, float y, float z) {
     uint32_t n = t->prof_n;
-    *slope = 0.0f;
-    if (n < 2u || y <= t->prof_y[0]) return n ? t->prof_z[0] : 0.0f;
-    if (y >= t->prof_y[n - 1u]) return t->prof_z[n - 1u];
+    if (n < 2u) return fm_absf(z - (n ? t->prof_z[0] : 0.0f));
+    const float *py = t->prof_y, *pz = t->prof_z;
+    if (y <= py[0] || y >= py[n - 1u]) { // on a flat wing: the wing itself, or a nearer flank
+        uint32_t e = y <= py[0] ? 0u : n - 1u;
+        float best = fm_absf(z - pz[e]);
+        if (e == 0u) {
+            for (uint32_t k = 0; k + 1u < n && py[k] - y < best; k++) {
+                float dy = py[k] - y, dz = pz[k] - z;
+                best = fm_minf(best, fm_sqrtf(dy * dy + dz * dz));
+            }
+        } else {
+            for (uint32_t k = n - 1u; k > 0u && y - py[k] < best; k--) {
+                float dy = py[k] - y, dz = pz[k] - z;
+                best = fm_minf(best, fm_sqrtf(dy * dy + dz * dz));
+            }
+        }
+        return best;
+    }
     uint32_t lo = 0, hi = n - 1u;
     for (uint32_t it = 0; it < FIT_PROFILE_SEARCH_STEPS && hi - lo > 1u; it++) {
         uint32_t mid = (lo + hi) / 2u;
-        if (t->prof_y[mid] <= y) lo = mid;
+        if (py[mid] <= y) lo = mid;
         else hi = mid;
     }
-    float dy = t->prof_y[hi] - t->prof_y[lo];
-    if (!(dy > 0.0f)) return t->prof_z[hi];
-    *slope = (t->prof_z[hi] - t->prof_z[lo]) / dy;
-    return t->prof_z[lo] + *slope * (y - t->prof_y[lo]);
+    float best = FIT_COST_INFEASIBLE;
+    // Segment k joins vertices k and k + 1; distance squared from (y, z).
+    for (uint32_t side = 0; side < 2u; side++) {
+        for (uint32_t step = 0; step < n; step++) {
+            uint32_t k;
+            if (side == 0u) {
+                if (step > lo) break;
+                k = lo - step;
+                if (step > 0u && y - py[k + 1u] > best) break;
+            } else {
+                k = lo + 1u + step;
+                if (k + 1u >= n) break;
+                if (py[k] - y > best) break;
+            }
+            float ey = py[k + 1u] - py[k], ez = pz[k + 1u] - pz[k];
+            float qy = y - py[k], qz = z - pz[k];
+            float L2 = ey * ey + ez * ez;
+            float f = L2 > 0.0f ? fm_clampf((qy * ey + qz * ez) / L2, 0.0f, 1.0f) : 0.0f;
+            float dy = qy - f * ey, dz = qz - f * ez;
+            best = fm_minf(best, fm_sqrtf(dy * dy + dz * dz));
+        }
+    }
+    return best;
 }
 
-// Mean distance from the footprint's scan points (every stride-th subset point) to the template profile,
-// each capped at r_max; r_max when no scan point lies under the template.
-static float footprint_term(const fit_state *st, const pose *ps, const ridge_template *t,
-                            const float v[FIT_PARAMS_MAX], uint32_t nsub, bool squared, uint32_t *count_out) {
+// Collects the subset points near the template at pose ps (within a margin of its footprint) into
+// st->fp_idx, decimated by a stride when more than FIT_FOOTPRINT_MAX lie there, and remembers the pose.
+static void footprint_gather(fit_state *st, const pose *ps, const float v[FIT_PARAMS_MAX]) {
+    const bins *b = st->scan;
+    float margin = FIT_FOOTPRINT_MARGIN * v[FIT_A];
+    float half_len = 0.5f * v[FIT_LEN] + margin, half_a = 0.5f * v[FIT_A] + margin;
+    float bend = fm_maxf(fm_maxf(fm_absf(v[FIT_C1Y]), fm_absf(v[FIT_C3Y])), 0.0f);
+    half_a += bend;
+    uint32_t count = 0;
+    for (uint32_t pass = 0; pass < 2u; pass++) {
+        uint32_t stride = pass == 0u ? 1u : (count + FIT_FOOTPRINT_MAX - 1u) / FIT_FOOTPRINT_MAX;
+        if (stride == 0u) stride = 1u;
+        uint32_t seen = 0, n = 0;
+        for (uint32_t j = 0; j < st->sub_n; j++) {
+            uint32_t i = st->sub_idx[j];
+            float q[3] = {b->x[i], b->y[i], b->z[i]}, l[3];
+            geom_apply_inverse_point(ps, q, l);
+            if (fm_absf(l[0]) > half_len || fm_absf(l[1]) > half_a) continue;
+            if (pass == 1u && seen++ % stride == 0u && n < FIT_FOOTPRINT_MAX) st->fp_idx[n++] = i;
+            if (pass == 0u) count++;
+        }
+        if (pass == 1u) st->fp_n = n;
+    }
+    st->fp_pose = *ps;
+    st->fp_len = v[FIT_LEN], st->fp_a = v[FIT_A];
+    st->fp_margin = margin;
+    st->fp_valid = true;
+}
+
+// True when the gathered list still covers the footprint of the template at ps (it moved less than
+// half the margin anywhere on its outline).
+static bool footprint_covers(const fit_state *st, const pose *ps, const float v[FIT_PARAMS_MAX]) {
+    if (!st->fp_valid || v[FIT_LEN] > st->fp_len || v[FIT_A] > st->fp_a) return false;
+    float dt = 0.0f, dx = 0.0f, dy = 0.0f;
+    for (uint32_t k = 0; k < 3u; k++) {
+        float a = ps->t[k] - st->fp_pose.t[k], bx = ps->R[k * 3u] - st->fp_pose.R[k * 3u];
+        float by = ps->R[k * 3u + 1u] - st->fp_pose.R[k * 3u + 1u];
+        dt += a * a, dx += bx * bx, dy += by * by;
+    }
+    float moved = fm_sqrtf(dt) + 0.5f * v[FIT_LEN] * fm_sqrtf(dx) + 0.5f * v[FIT_A] * fm_sqrtf(dy);
+    return moved < 0.5f * st->fp_margin;
+}
+
+// Footprint residuals of T(v) at pose ps: over the listed subset points lying under the template
+// (|x| <= len/2, |y - bend| <= a/2), every `stride`-th, the orthogonal (y, z) distance to the profile,
+// capped at `cap`; the mean of d (squared = false) or d^2 (true), and the count. A template with no
+// scan point under it scores the cap.
+static float footprint_term(fit_state *st, const pose *ps, const ridge_template *t, const float v[FIT_PARAMS_MAX],
+                            uint32_t nsub, bool squared, float cap, uint32_t *count_out) {
+    // Least squares (squared): the foot band of the data, between foot_lo and foot_hi above the base
+    // (towards the crest), is left out: there profile families differ most (soft or sharp feet),
+    // and neither the crest height nor the FWHM depends on it; base, flanks and crest remain.
+    float hs = v[FIT_H] >= 0.0f ? 1.0f : -1.0f, ha = fm_absf(v[FIT_H]);
+    float foot_lo = fm_maxf(FIT_FOOT_LO * ha, 3.0f * st->noise_sigma), foot_hi = FIT_FOOT_HI * ha;
+    if (!squared) foot_lo = foot_hi = 0.0f;
+    if (!footprint_covers(st, ps, v)) footprint_gather(st, ps, v);
     const bins *b = st->scan;
     float half_len = 0.5f * v[FIT_LEN], half_a = 0.5f * v[FIT_A];
     float L2 = half_len > 0.0f ? 2.0f * half_len * half_len : 1.0f; // (len^2)/2
@@ -87,8 +182,8 @@ static float footprint_term(const fit_state *st, const pose *ps, const ridge_tem
     if (stride == 0u) stride = 1u;
     float sum = 0.0f;
     uint32_t count = 0;
-    for (uint32_t j = 0; j < st->sub_n; j += stride) {
-        uint32_t i = st->sub_idx[j];
+    for (uint32_t j = 0; j < st->fp_n; j += stride) {
+        uint32_t i = st->fp_idx[j];
         float q[3] = {b->x[i], b->y[i], b->z[i]}, l[3];
         geom_apply_inverse_point(ps, q, l);
         if (fm_absf(l[0]) > half_len) continue;
@@ -97,30 +192,64 @@ static float footprint_term(const fit_state *st, const pose *ps, const ridge_tem
         float yc = w1 * v[FIT_C1Y] + w3 * v[FIT_C3Y], zc = w1 * v[FIT_C1Z] + w3 * v[FIT_C3Z];
         float ly = l[1] - yc;
         if (fm_absf(ly) > half_a) continue;
-        float slope;
-        float dz = fm_absf(l[2] - zc - profile_at(t, ly, &slope));
-        float d = dz / fm_sqrtf(1.0f + slope * slope);
-        d = fm_minf(d, st->r_max);
+        float zl = hs * (l[2] - zc);
+        if (zl > foot_lo && zl < foot_hi) continue;
+        float d = fm_minf(profile_distance(t, ly, l[2] - zc), cap);
         sum += squared ? d * d : d;
         count++;
     }
     *count_out = count;
-    return count ? sum / (float)count : (squared ? st->r_max * st->r_max : st->r_max);
+    return count ? sum / (float)count : (squared ? cap * cap : cap);
+}
+
+// The template buffer holding T(v) with m points: one of the two cached samples, or a new sample into
+// the other buffer. *buf is the buffer; returns CORE_OK, CORE_ERR_ARG for a shape the sampler refuses
+// (cusp, too bent: the caller treats it as infeasible) or another ridge_sample error.
+static core_err template_for(fit_state *st, const float v[FIT_PARAMS_MAX], uint32_t m, uint32_t *buf) {
+    for (uint32_t k = 0; k < 2u; k++) {
+        uint32_t bi = (st->tcur + k) & 1u;
+        if (st->tkey_valid[bi] && st->tkey_m[bi] == m && intrinsics_equal(st->tkey[bi], v)) {
+            *buf = bi;
+            return CORE_OK;
+        }
+    }
+    uint32_t use = st->tcur ^ 1u;
+    ridge_shape s;
+    fit_shape_of(st, v, &s);
+    st->tkey_valid[use] = false;
+    core_err e = ridge_sample(&s, m, &st->tmpl[use]);
+    if (e != CORE_OK) return e;
+    st->tkey_valid[use] = true;
+    st->tkey_m[use] = m;
+    for (uint32_t p = 0; p < FIT_PARAMS_MAX; p++) st->tkey[use][p] = v[p];
+    *buf = use;
+    return CORE_OK;
+}
+
+// Whether v is a shape the template accepts and its pose lies near the scan's box.
+static bool feasible(const fit_state *st, const float v[FIT_PARAMS_MAX], pose *ps) {
+    for (uint32_t p = 0; p < FIT_PARAM_COUNT; p++)
+        if (!fm_isfinite(v[p])) return false;
+    if (!(v[FIT_W] > 0.0f) || v[FIT_A] < RIDGE_A_OVER_W_MIN * v[FIT_W] || !(v[FIT_LEN] > 0.0f)) return false;
+    fit_pose_of(&st->ref, v, ps);
+    for (uint32_t i = 0; i < 3u; i++) {
+        float margin = 0.25f * st->extent;
+        if (ps->t[i] < st->bb_lo[i] - margin || ps->t[i] > st->bb_hi[i] + margin) return false;
+    }
+    return true;
 }
 
 core_err fit_footprint_ms(fit_state *st, const float v[FIT_PARAMS_MAX], uint32_t m, float *ms, uint32_t *count) {
-    float c, M;
-    uint32_t buf;
-    core_err e = fit_evaluate(st, v, m, 0u, &c, &M, &buf);
-    if (e != CORE_OK) return e;
-    if (!(c < FIT_COST_INFEASIBLE)) {
-        *ms = -1.0f;
-        *count = 0;
-        return CORE_OK;
-    }
+    (void)m;
+    *ms = -1.0f;
+    *count = 0;
     pose ps;
-    fit_pose_of(&st->ref, v, &ps);
-    *ms = footprint_term(st, &ps, &st->tmpl[buf], v, st->sub_n, true, count);
+    if (!feasible(st, v, &ps)) return CORE_OK;
+    uint32_t buf;
+    core_err e = template_for(st, v, FIT_SURFACE_M, &buf);
+    if (e == CORE_ERR_ARG) return CORE_OK;
+    if (e != CORE_OK) return e;
+    *ms = footprint_term(st, &ps, &st->tmpl[buf], v, st->sub_n, true, st->ls_cap, count);
     return CORE_OK;
 }
 
@@ -129,39 +258,26 @@ void fit_accept_buffer(fit_state *st, uint32_t buf) { st->tcur = buf & 1u; }
 core_err fit_evaluate(fit_state *st, const float v[FIT_PARAMS_MAX], uint32_t m, uint32_t nsub,
                       float *cost, float *M, uint32_t *buf) {
     st->evals++;
+    float M_carried = st->mn.M;
     *cost = FIT_COST_INFEASIBLE;
     *M = FIT_COST_INFEASIBLE;
     *buf = st->tcur;
-    for (uint32_t p = 0; p < FIT_PARAM_COUNT; p++)
-        if (!fm_isfinite(v[p])) return CORE_OK;
-    if (!(v[FIT_W] > 0.0f) || v[FIT_A] < RIDGE_A_OVER_W_MIN * v[FIT_W] || !(v[FIT_LEN] > 0.0f)) return CORE_OK;
     pose ps;
-    fit_pose_of(&st->ref, v, &ps);
-    for (uint32_t i = 0; i < 3u; i++) {
-        float margin = 0.25f * st->extent;
-        if (ps.t[i] < st->bb_lo[i] - margin || ps.t[i] > st->bb_hi[i] + margin) return CORE_OK;
-    }
-    uint32_t use = 2u;
-    for (uint32_t k = 0; k < 2u; k++) {
-        uint32_t bi = (st->tcur + k) & 1u;
-        if (st->tkey_valid[bi] && st->tkey_m[bi] == m && intrinsics_equal(st->tkey[bi], v)) {
-            use = bi;
-            break;
-        }
-    }
-    if (use == 2u) {
-        use = st->tcur ^ 1u;
-        ridge_shape s;
-        fit_shape_of(st, v, &s);
-        st->tkey_valid[use] = false;
-        core_err e = ridge_sample(&s, m, &st->tmpl[use]);
-        if (e == CORE_ERR_ARG) return CORE_OK; // a shape the sampler refuses (cusp, too bent): infeasible
-        if (e != CORE_OK) return e;
-        st->tkey_valid[use] = true;
-        st->tkey_m[use] = m;
-        for (uint32_t p = 0; p < FIT_PARAMS_MAX; p++) st->tkey[use][p] = v[p];
-    }
+    if (!feasible(st, v, &ps)) return CORE_OK;
+    uint32_t use;
+    core_err e = template_for(st, v, m, &use);
+    if (e == CORE_ERR_ARG) return CORE_OK; // a shape the sampler refuses (cusp, too bent): infeasible
+    if (e != CORE_OK) return e;
     const ridge_template *t = &st->tmpl[use];
+    if (st->stage_surface && nsub > 0u) {
+        // The refinement's objective: least squares of the footprint's orthogonal residuals alone
+        // (a Gaussian associated feature); M is not evaluated (the stage's start value is carried).
+        uint32_t count;
+        *cost = footprint_term(st, &ps, t, v, nsub, true, st->ls_cap, &count);
+        *M = M_carried;
+        *buf = use;
+        return CORE_OK;
+    }
     uint32_t mt = t->m < m ? t->m : m;
     geom_apply(&ps, t->x, t->y, t->z, mt, st->wx, st->wy, st->wz);
     float sum = 0.0f;
@@ -172,7 +288,8 @@ core_err fit_evaluate(fit_state *st, const float v[FIT_PARAMS_MAX], uint32_t m, 
     float c = mean;
     if (nsub > 0u && st->guard_weight > 0.0f) {
         uint32_t count;
-        c += st->guard_weight * st->stages[st->stage].guard * footprint_term(st, &ps, t, v, nsub, false, &count);
+        c += st->guard_weight * st->stages[st->stage].guard *
+             footprint_term(st, &ps, t, v, nsub, false, st->r_max, &count);
     }
     *M = mean;
     *cost = c;

@@ -1,10 +1,10 @@
 // Where a fit starts. The scale of the scan (extent, point spacing) for every fit; the naive start of
 // the paper's strategies A-C; and AUTO's initialisation, which needs no start at all:
-//  1. base plane: PCA of a fixed-stride subset, re-fitted on the inliers (|height - median| within
-//     3.5 robust sigma) so ridge points and outliers do not tilt it;
+//  1. base plane: least median of squares over deterministic triples of subset points, then PCA of
+//     its inliers, so ridge points, one-sided outliers and uneven density do not tilt it;
 //  2. in-plane direction and offset: a Radon-like scan over 0-180 degrees; at each angle the subset's
 //     heights are binned by the across coordinate (trimmed bin means: outliers drop out) and the
-//     profile's strongest extreme above its median scores the angle. A ridge seen along its own
+//     profile's most significant extreme (distance from the median in standard errors) scores the angle. A ridge seen along its own
 //     direction is a tall narrow peak; any other angle smears it. Coarse (3 deg) then fine (0.5 deg);
 //  3. the base again, as a quadric fitted away from the found band (tilted and gently curved bases),
 //     and the scan repeated on the quadric's residuals; robust noise sigma of the base;
@@ -15,7 +15,6 @@
 #include "fmath.h"        // fm_sqrtf, fm_sinf, fm_cosf, fm_absf
 
 #define FIT_MIN_POINTS 16u
-#define FIT_PLANE_ITERS 3u
 #define FIT_RASTER_SIDE 32u // occupancy raster for the area (and so the spacing) estimate
 #define FIT_COARSE_DEG 3.0f
 #define FIT_FINE_DEG 0.5f
@@ -172,6 +171,7 @@ core_err fit_init_scale(fit_state *st) {
     st->spacing = fm_sqrtf(occ * du * dv / (float)n);
     if (!(st->spacing > 0.0f)) st->spacing = st->extent / fm_sqrtf((float)n);
     st->r_max = 2.0f * st->extent;
+    st->ls_cap = st->r_max;
     st->noise_sigma = 0.0f;
     return CORE_OK;
 }
@@ -251,8 +251,10 @@ typedef struct profile_geom {
     uint32_t nb;
 } profile_geom;
 
-// Trimmed-mean height profile across the direction (ct, sn) from every stride-th subset point; empty
-// bins take their left neighbour's value (or the first filled one). Returns the filled bin count.
+// Trimmed-mean height profile across the direction (ct, sn) from every stride-th subset point.
+// prof_sum / prof_cnt keep each bin's trimmed sum and count (the extreme on each side dropped once a
+// bin has 5 points: an outlier does not make a ridge); prof_mean the [1 2 1]-smoothed bin means, empty
+// bins taking their left neighbour's value (or the first filled one). Returns the filled bin count.
 static uint32_t profile_build(fit_state *st, const profile_geom *g, uint32_t stride) {
     for (uint32_t k = 0; k < g->nb; k++) {
         st->prof_sum[k] = 0.0f, st->prof_cnt[k] = 0.0f;
@@ -272,14 +274,13 @@ static uint32_t profile_build(fit_state *st, const profile_geom *g, uint32_t str
     float last = 0.0f;
     bool have = false;
     for (uint32_t k = 0; k < g->nb; k++) {
+        if (st->prof_cnt[k] >= 5.0f) {
+            st->prof_sum[k] -= st->prof_max[k] + st->prof_min[k];
+            st->prof_cnt[k] -= 2.0f;
+        }
         float cnt = st->prof_cnt[k];
         if (cnt >= 1.0f) {
-            float s = st->prof_sum[k];
-            if (cnt >= 5.0f) { // drop the extreme on each side: an outlier does not make a ridge
-                s -= st->prof_max[k] + st->prof_min[k];
-                cnt -= 2.0f;
-            }
-            last = s / cnt;
+            last = st->prof_sum[k] / cnt;
             if (!have) // back-fill the leading empty bins
                 for (uint32_t q = 0; q < k; q++) st->prof_mean[q] = last;
             have = true;
@@ -287,34 +288,43 @@ static uint32_t profile_build(fit_state *st, const profile_geom *g, uint32_t str
         }
         st->prof_mean[k] = last;
     }
-    // Light smoothing [1 2 1] / 4 (prof_sum as scratch).
-    for (uint32_t k = 0; k < g->nb; k++) st->prof_sum[k] = st->prof_mean[k];
+    // Light smoothing [1 2 1] / 4 (prof_min as scratch).
+    for (uint32_t k = 0; k < g->nb; k++) st->prof_min[k] = st->prof_mean[k];
     for (uint32_t k = 1; k + 1u < g->nb; k++)
-        st->prof_mean[k] = 0.25f * (st->prof_sum[k - 1u] + 2.0f * st->prof_sum[k] + st->prof_sum[k + 1u]);
+        st->prof_mean[k] = 0.25f * (st->prof_min[k - 1u] + 2.0f * st->prof_min[k] + st->prof_min[k + 1u]);
     return filled;
 }
 
-// Median of the profile (prof_max as scratch).
+// Median of the filled bins' trimmed means (prof_max as scratch); 0 when none is filled.
 static float profile_median(fit_state *st, uint32_t nb) {
-    for (uint32_t k = 0; k < nb; k++) st->prof_max[k] = st->prof_mean[k];
-    return select_kth(st->prof_max, nb, nb / 2u);
+    uint32_t n = 0;
+    for (uint32_t k = 0; k < nb; k++)
+        if (st->prof_cnt[k] >= 1.0f) st->prof_max[n++] = st->prof_sum[k] / st->prof_cnt[k];
+    return n ? select_kth(st->prof_max, n, n / 2u) : 0.0f;
 }
 
-// Strongest signed extreme of the profile relative to its median: returns prominence, bin in *kb.
-static float profile_best(fit_state *st, uint32_t nb, uint32_t *kb) {
+// Points a 3-bin window needs before its mean counts as evidence (sparse bins of a crowded scan's
+// thin end, or an outlier alone in its bin, must not make a ridge).
+#define FIT_WINDOW_POINTS_MIN 4.0f
+
+// The profile's most significant extreme relative to its median: each 3-bin window scores
+// (window mean - median) * sqrt(window points), the mean's distance from the base in units of its own
+// standard error (times the noise). Sparse windows (crowded scans' thin ends, lone outliers) cannot
+// win against a ridge seen along its length. Returns the signed prominence of the smoothed profile at
+// the winning bin (in *kb) and its score in *score (0 when no window has enough points).
+static float profile_best(fit_state *st, uint32_t nb, uint32_t *kb, float *score) {
     float med = profile_median(st, nb);
-    uint32_t kmax = 0, kmin = 0;
-    for (uint32_t k = 1; k < nb; k++) {
-        if (st->prof_mean[k] > st->prof_mean[kmax]) kmax = k;
-        if (st->prof_mean[k] < st->prof_mean[kmin]) kmin = k;
+    float best = 0.0f;
+    *kb = nb / 2u;
+    for (uint32_t k = 1; k + 1u < nb; k++) {
+        float c = st->prof_cnt[k - 1u] + st->prof_cnt[k] + st->prof_cnt[k + 1u];
+        if (c < FIT_WINDOW_POINTS_MIN) continue;
+        float m = (st->prof_sum[k - 1u] + st->prof_sum[k] + st->prof_sum[k + 1u]) / c;
+        float sc = (m - med) * fm_sqrtf(c);
+        if (fm_absf(sc) > fm_absf(best)) best = sc, *kb = k;
     }
-    float up = st->prof_mean[kmax] - med, down = st->prof_mean[kmin] - med;
-    if (up >= -down) {
-        *kb = kmax;
-        return up;
-    }
-    *kb = kmin;
-    return down;
+    *score = best;
+    return st->prof_mean[*kb] - med;
 }
 
 // Half-height width around bin kb of an extreme with prominence prom above base; sub-bin offset of the
@@ -359,7 +369,7 @@ static void geom_at(profile_geom *g, float deg) {
     g->ct = fm_cosf(r), g->sn = fm_sinf(r);
 }
 
-// Scans angles [lo, hi] in steps of d degrees; returns the best angle and its |prominence|.
+// Scans angles [lo, hi] in steps of d degrees; returns the best angle and its |score| (profile_best).
 static float angle_scan(fit_state *st, profile_geom *g, float lo, float hi, float d, uint32_t stride,
                         float *best_deg) {
     float best = -1.0f;
@@ -369,8 +379,9 @@ static float angle_scan(fit_state *st, profile_geom *g, float lo, float hi, floa
         geom_at(g, deg);
         if (profile_build(st, g, stride) < 3u) continue;
         uint32_t kb;
-        float prom = fm_absf(profile_best(st, g->nb, &kb));
-        if (prom > best) best = prom, *best_deg = deg;
+        float score;
+        (void)profile_best(st, g->nb, &kb, &score);
+        if (fm_absf(score) > best) best = fm_absf(score), *best_deg = deg;
     }
     return best;
 }
@@ -526,17 +537,87 @@ static void start_from_candidate(fit_state *st, const fit_candidate *c, float ya
     s->h_min_abs = 0.25f * fm_absf(c->h0);
 }
 
-core_err fit_init_auto(fit_state *st) {
-    // 1. Robust base plane.
-    for (uint32_t it = 0; it < FIT_PLANE_ITERS; it++) {
-        project_subset(st);
-        for (uint32_t j = 0; j < st->sub_n; j++) st->sub_c[j] = 1.0f;
-        float med, sig = robust_sigma(st, &med);
-        float lim = fm_maxf(3.5f * sig, 1e-6f * st->extent);
-        for (uint32_t j = 0; j < st->sub_n; j++) st->sub_c[j] = fm_absf(st->sub_h[j] - med) <= lim ? 1.0f : 0.0f;
+// Deterministic pseudo-random index in [0, n) (a 32-bit LCG: the same scan gives the same plane).
+static uint32_t lcg_next(uint32_t *state, uint32_t n) {
+    *state = *state * 1664525u + 1013904223u;
+    return (uint32_t)(((uint64_t)(*state >> 8) * n) >> 24);
+}
+
+// Base plane by least median of squares: planes through FIT_LMEDS_TRIALS deterministic triples of
+// subset points, each scored by the median squared height of FIT_LMEDS_POINTS subset points; the best
+// survives up to half the points being ridge or outliers and needs no threshold (scale-free). Then a
+// PCA over its inliers (|height| within FIT_LMEDS_K robust sigmas, the sigma from the median itself),
+// twice. PCA of everything (the old start) is tilted by a ridge, by one-sided outliers and by the
+// uneven density of a laser scan; this is not.
+#define FIT_LMEDS_TRIALS 96u
+#define FIT_LMEDS_POINTS 600u
+#define FIT_LMEDS_K 3.0f
+#define FIT_LMEDS_REFITS 2u
+static core_err base_plane_lmeds(fit_state *st) {
+    const bins *b = st->scan;
+    uint32_t n = st->sub_n;
+    uint32_t stride = (n + FIT_LMEDS_POINTS - 1u) / FIT_LMEDS_POINTS;
+    float *r2 = st->wx; // scratch (no template during the initialisation)
+    float best = FIT_COST_INFEASIBLE, best_n[3] = {0.0f, 0.0f, 0.0f}, best_p[3] = {0.0f, 0.0f, 0.0f};
+    float min_area2 = 1e-4f * st->extent * st->extent * st->extent * st->extent; // |cross|^2 of a thin triple
+    uint32_t seed = 0x2545F491u;
+    for (uint32_t t = 0; t < FIT_LMEDS_TRIALS; t++) {
+        uint32_t i0 = st->sub_idx[lcg_next(&seed, n)], i1 = st->sub_idx[lcg_next(&seed, n)];
+        uint32_t i2 = st->sub_idx[lcg_next(&seed, n)];
+        float p0[3] = {b->x[i0], b->y[i0], b->z[i0]};
+        float e1[3] = {b->x[i1] - p0[0], b->y[i1] - p0[1], b->z[i1] - p0[2]};
+        float e2[3] = {b->x[i2] - p0[0], b->y[i2] - p0[1], b->z[i2] - p0[2]}, nn[3];
+        cross3(e1, e2, nn);
+        float a2 = nn[0] * nn[0] + nn[1] * nn[1] + nn[2] * nn[2];
+        if (!(a2 > min_area2)) continue;
+        normalise3(nn);
+        uint32_t k = 0;
+        for (uint32_t j = 0; j < n; j += stride) {
+            uint32_t i = st->sub_idx[j];
+            float d = (b->x[i] - p0[0]) * nn[0] + (b->y[i] - p0[1]) * nn[1] + (b->z[i] - p0[2]) * nn[2];
+            r2[k++] = d * d;
+        }
+        float med = select_kth(r2, k, k / 2u);
+        if (med < best) {
+            best = med;
+            for (uint32_t q = 0; q < 3u; q++) best_n[q] = nn[q], best_p[q] = p0[q];
+        }
+    }
+    if (!(best < FIT_COST_INFEASIBLE)) return CORE_ERR_DEGENERATE;
+    // Orient like the PCA start (towards +z for a height map).
+    float dot = best_n[0] * st->plane_n[0] + best_n[1] * st->plane_n[1] + best_n[2] * st->plane_n[2];
+    float sgn = dot < 0.0f ? -1.0f : 1.0f;
+    for (uint32_t q = 0; q < 3u; q++) st->plane_n[q] = sgn * best_n[q];
+    float sig = 1.4826f * fm_sqrtf(best), off = best_p[0] * st->plane_n[0] + best_p[1] * st->plane_n[1] +
+                                                 best_p[2] * st->plane_n[2];
+    for (uint32_t it = 0; it < FIT_LMEDS_REFITS; it++) {
+        // Floor: quantised or noise-free heights give a zero median; a tenth of the spacing keeps the
+        // flat base in without taking a ridge's flank.
+        float lim = fm_maxf(FIT_LMEDS_K * sig, 0.1f * st->spacing);
+        uint32_t kept = 0;
+        for (uint32_t j = 0; j < n; j++) {
+            uint32_t i = st->sub_idx[j];
+            float d = b->x[i] * st->plane_n[0] + b->y[i] * st->plane_n[1] + b->z[i] * st->plane_n[2] - off;
+            bool keep = fm_absf(d) <= lim;
+            st->sub_c[j] = keep ? 1.0f : 0.0f;
+            kept += keep ? 1u : 0u;
+        }
+        if (kept < FIT_MIN_POINTS) return CORE_ERR_DEGENERATE;
         core_err e = pca_frame(st, true);
         if (e != CORE_OK) return e;
+        off = st->centroid[0] * st->plane_n[0] + st->centroid[1] * st->plane_n[1] + st->centroid[2] * st->plane_n[2];
+        project_subset(st);
+        for (uint32_t j = 0; j < n; j++) st->sub_c[j] = st->sub_c[j] > 0.0f ? 1.0f : 0.0f;
+        float med;
+        sig = robust_sigma(st, &med);
     }
+    return CORE_OK;
+}
+
+core_err fit_init_auto(fit_state *st) {
+    // 1. Robust base plane.
+    core_err pe = base_plane_lmeds(st);
+    if (pe != CORE_OK) return pe;
     project_subset(st);
     for (uint32_t k = 0; k < 6u; k++) st->quad[k] = 0.0f;
     // 2. Angle scan on the plane residuals.
@@ -560,7 +641,8 @@ core_err fit_init_auto(fit_state *st) {
     geom_at(&g, deg);
     (void)profile_build(st, &g, 1u);
     uint32_t kb;
-    float prom = profile_best(st, g.nb, &kb);
+    float score;
+    float prom = profile_best(st, g.nb, &kb, &score);
     float med = profile_median(st, g.nb);
     float shift;
     float w0 = profile_fwhm(st, &g, kb, med, prom, &shift);
@@ -596,7 +678,7 @@ core_err fit_init_auto(fit_state *st) {
     st->noise_sigma = sig;
     med = profile_median(st, g.nb);
     // 4. Candidates: local extremes standing out of the noise, strongest first.
-    float best = fm_absf(profile_best(st, g.nb, &kb));
+    float best = fm_absf(profile_best(st, g.nb, &kb, &score));
     float thresh = fm_maxf(FIT_NOISE_K * sig, 0.3f * best);
     st->cand_n = 0;
     if (best < FIT_NOISE_K * sig) return CORE_ERR_NO_RIDGE;
@@ -606,6 +688,7 @@ core_err fit_init_auto(fit_state *st) {
         bool ext = (d > 0.0f && p[k] >= p[k - 1u] && p[k] > p[k + 1u]) ||
                    (d < 0.0f && p[k] <= p[k - 1u] && p[k] < p[k + 1u]);
         if (!ext || fm_absf(d) < thresh) continue;
+        if (st->prof_cnt[k - 1u] + st->prof_cnt[k] + st->prof_cnt[k + 1u] < FIT_WINDOW_POINTS_MIN) continue;
         fit_candidate c;
         if (!make_candidate(st, &g, k, med, d, &c)) continue;
         if (c.w0 < st->spacing) continue;             // a spike, not a ridge
@@ -676,8 +759,13 @@ core_err fit_init_auto(fit_state *st) {
         st->runs[i].intr[FIT_C3Z] = sag;
     }
     st->r_max = fm_maxf(fm_maxf(3.0f * fm_absf(c0p->h0), 2.0f * c0p->w0), fm_maxf(6.0f * sig, 4.0f * st->spacing));
+    st->ls_cap = fit_ls_cap(st, c0p->h0);
     st->guard_weight = 1.0f;
     return CORE_OK;
+}
+
+float fit_ls_cap(const fit_state *st, float h) {
+    return fm_maxf(fm_maxf(5.0f * st->noise_sigma, 0.5f * st->spacing), 0.1f * fm_absf(h));
 }
 
 bool fit_start_from_params(fit_state *st, const fit_params *p, fit_start *out) {

@@ -6,6 +6,10 @@
 
 // A value larger than any objective: infeasible parameters (outside the bounds or the scan's box).
 #define FIT_COST_INFEASIBLE 3.0e38f
+// Template points sampled when only the profile polyline is needed (surface-only stages, finalise).
+#define FIT_SURFACE_M 16u
+// The footprint list covers the template's outline grown by this fraction of its total width a.
+#define FIT_FOOTPRINT_MARGIN 0.25f
 
 // --- fit_cost.c: parameters -> template -> objective ---
 // Pose of parameter vector v: ref followed by the local moves v[FIT_TX..FIT_RZ].
@@ -18,8 +22,9 @@ void fit_shape_of(const fit_state *st, const float v[FIT_PARAMS_MAX], ridge_shap
 // or a ridge_sample error.
 core_err fit_evaluate(fit_state *st, const float v[FIT_PARAMS_MAX], uint32_t m, uint32_t nsub,
                       float *cost, float *M, uint32_t *buf);
-// Mean squared (capped) distance from the footprint's scan points (whole subset) to T(v), and how many
-// there are (one evaluation). *ms < 0 when v is infeasible.
+// Mean squared orthogonal distance (capped at ls_cap) from the footprint's scan points (whole list) to
+// the profile of T(v), and how many there are (not counted as an evaluation; m is unused: the profile
+// alone is sampled). *ms < 0 when v is infeasible.
 core_err fit_footprint_ms(fit_state *st, const float v[FIT_PARAMS_MAX], uint32_t m, float *ms, uint32_t *count);
 // Marks buffer buf as the current sample (after an accepted move).
 void fit_accept_buffer(fit_state *st, uint32_t buf);
@@ -41,6 +46,9 @@ core_err fit_init_auto(fit_state *st);
 void fit_init_naive(fit_state *st);
 // Fills st->runs[0] from params given in the scan frame. Returns false when they are unusable.
 bool fit_start_from_params(fit_state *st, const fit_params *p, fit_start *out);
+// Cap of the least-squares residuals (outliers beyond count as the cap): 5 noise sigmas, half the
+// spacing or a tenth of |h|, whichever is largest.
+float fit_ls_cap(const fit_state *st, float h);
 // Steps, tolerances and bounds of every parameter for the current run.
 void fit_init_limits(fit_state *st);
 

@@ -19,14 +19,25 @@
 #define FIT_FOLLOW_MAX 0.3f  // nor one whose footprint rms residual exceeds this fraction of |h|
 
 void fit_params_of(const fit_state *st, const pose *p, const float intr[FIT_PARAMS_MAX], fit_params *out) {
+    // Canonical sign (fit.h): the axis's largest-magnitude component positive. The template is
+    // symmetric under x -> -x, y -> -y (the normal kept): the ends swap and their across offsets flip.
+    uint32_t big = 0;
+    for (uint32_t k = 1; k < 3u; k++)
+        if (fm_absf(p->R[k * 3u]) > fm_absf(p->R[big * 3u])) big = k;
+    float sg = p->R[big * 3u] < 0.0f ? -1.0f : 1.0f;
     for (uint32_t k = 0; k < 3u; k++) {
         out->axis_point[k] = p->t[k] + st->cfg.origin[k];
-        out->axis_dir[k] = p->R[k * 3u];
+        out->axis_dir[k] = sg * p->R[k * 3u];
         out->normal[k] = p->R[k * 3u + 2u];
     }
     out->h = intr[FIT_H], out->w = intr[FIT_W], out->a = intr[FIT_A], out->len = intr[FIT_LEN];
-    out->c1[0] = intr[FIT_C1Y], out->c1[1] = intr[FIT_C1Z];
-    out->c3[0] = intr[FIT_C3Y], out->c3[1] = intr[FIT_C3Z];
+    if (sg > 0.0f) {
+        out->c1[0] = intr[FIT_C1Y], out->c1[1] = intr[FIT_C1Z];
+        out->c3[0] = intr[FIT_C3Y], out->c3[1] = intr[FIT_C3Z];
+    } else {
+        out->c1[0] = -intr[FIT_C3Y], out->c1[1] = intr[FIT_C3Z];
+        out->c3[0] = -intr[FIT_C1Y], out->c3[1] = intr[FIT_C1Z];
+    }
 }
 
 // Mean squared distance of the footprint's scan points to T(v) (one evaluation): a point-to-surface

@@ -13,7 +13,6 @@
 // Multi-start runs AUTO may try (the chosen candidate, then yaw perturbations, then other candidates).
 #define FIT_RUNS_MAX (FIT_CANDIDATES_MAX + 2u)
 
-_Static_assert(FIT_SUBSET_MAX <= TEMPLATE_POINTS_MAX, "the initialisation uses template buffers as scratch");
 
 typedef enum fit_phase {
     FIT_PHASE_IDLE = 0, // not begun (or begin failed)
@@ -73,6 +72,15 @@ typedef struct fit_state {
     float sub_v[FIT_SUBSET_MAX];
     float sub_c[FIT_SUBSET_MAX];   // initialisation scratch: across coordinate
 
+    // Footprint list: subset points near the template at fp_pose (fit_cost.c), re-gathered when the
+    // template moves by more than half the margin.
+    uint32_t fp_n;
+    uint32_t fp_idx[FIT_FOOTPRINT_MAX];
+    pose fp_pose;
+    float fp_len, fp_a, fp_margin;
+    bool fp_valid;
+    float ls_cap;                // cap of the least-squares residuals (outliers): from noise and spacing
+
     // Initialisation scratch: binned profile.
     float prof_sum[FIT_PROFILE_BINS_MAX];
     float prof_cnt[FIT_PROFILE_BINS_MAX];
@@ -93,6 +101,7 @@ typedef struct fit_state {
     uint64_t stage_t0;
     uint32_t stage_m;            // template points of the current stage
     uint32_t stage_sub;          // subset points of the current stage's guard
+    bool stage_surface;          // the current stage minimises the footprint least squares alone
     fit_minimiser mn;
     pose ref;                    // reference pose of the current stage (moves are relative to it)
     float h_sign, h_min_abs;

@@ -5,8 +5,10 @@
 // the fit a time budget, so a stuck stage hands over to the next, as the paper's timeouts did.
 #include "fit_internal.h" // fit_stage, fit_strategy_stages
 
-#define STAGE(mask, tf, sf, scale, evals, tfrac) {(mask), (tf), (sf), (scale), 1.0f, (evals), (tfrac)}
-#define STAGE_G(mask, tf, sf, scale, g, evals, tfrac) {(mask), (tf), (sf), (scale), (g), (evals), (tfrac)}
+#define STAGE(mask, tf, sf, scale, evals, tfrac) {(mask), (tf), (sf), (scale), 1.0f, (evals), (tfrac), false}
+#define STAGE_G(mask, tf, sf, scale, g, evals, tfrac) {(mask), (tf), (sf), (scale), (g), (evals), (tfrac), false}
+// A refinement stage on the footprint's orthogonal least squares alone (template_fraction unused).
+#define STAGE_S(mask, sf, scale, evals, tfrac) {(mask), 1.0f, (sf), (scale), 1.0f, (evals), (tfrac), true}
 #define M_POS (FIT_MASK_TRANS)
 #define M_ROT (FIT_MASK_ROT)
 #define M_BEND (FIT_BIT(FIT_C1Z) | FIT_BIT(FIT_C3Z))
@@ -30,21 +32,23 @@ static const fit_stage stages_c[] = {
     STAGE(M_POS | M_ROT, 0.1f, 0.0f, 0.5f, 3000u, 0.3f),
     STAGE(FIT_MASK_PAPER, 1.0f, 0.0f, 0.5f, 6000u, 0.5f),
 };
-// D: the operator has placed the template; the minimiser fine-tunes (locks honoured).
+// D: the operator has placed the template; the minimiser fine-tunes (locks honoured), last on the
+// footprint's least squares.
 static const fit_stage stages_d[] = {
     STAGE(FIT_MASK_PAPER, 0.25f, 0.25f, 0.5f, 3000u, 0.4f),
-    STAGE(FIT_MASK_PAPER, 1.0f, 1.0f, 0.25f, 3000u, 0.6f),
+    STAGE_S(FIT_MASK_PAPER, 1.0f, 0.25f, 3000u, 0.6f),
 };
-// AUTO: the footprint term (a point-to-surface distance, free of M's point-spacing floor) weighs
-// more in the last two stages, where it sets h and w accurately.
 // AUTO: in-plane offset and yaw first (the trap of the paper), then height and tilt, then h and w,
-// then everything (with the bend that follows a curved base), on growing point counts.
+// then everything (with the bend that follows a curved base) on M plus a heavier footprint term, and
+// last the refinement of everything on the footprint's orthogonal least squares alone: M (a
+// point-to-point distance) has a floor of about 0.4 spacing and bumps at sub-spacing scale that bias
+// w; the point-to-surface residuals have neither (the Gaussian associated feature of CMM software).
 static const fit_stage stages_auto[] = {
     STAGE(FIT_BIT(FIT_TY) | FIT_BIT(FIT_RZ) | FIT_BIT(FIT_TZ), 0.1f, 0.25f, 1.0f, 400u, 0.1f),
     STAGE(FIT_BIT(FIT_TZ) | FIT_BIT(FIT_RX) | FIT_BIT(FIT_RY) | FIT_BIT(FIT_TY), 0.1f, 0.25f, 1.0f, 400u, 0.1f),
     STAGE(FIT_MASK_HW | FIT_BIT(FIT_TZ), 0.15f, 0.25f, 1.0f, 400u, 0.1f),
     STAGE_G(FIT_MASK_PAPER | M_BEND, 0.25f, 0.5f, 0.5f, 4.0f, 1500u, 0.3f),
-    STAGE_G(FIT_MASK_PAPER | M_BEND, 1.0f, 1.0f, 0.1f, 4.0f, 1500u, 0.4f),
+    STAGE_S(FIT_MASK_PAPER | M_BEND, 1.0f, 0.25f, 1500u, 0.4f),
 };
 
 #define COUNT(a) ((uint32_t)(sizeof(a) / sizeof((a)[0])))
