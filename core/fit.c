@@ -42,6 +42,7 @@ static void start_stage(fit_state *st) {
     if (m > st->m_full) m = st->m_full;
     st->stage_surface = sg->surface_only && st->guard_weight > 0.0f && sg->scan_fraction > 0.0f;
     if (st->stage_surface) m = FIT_SURFACE_M; // the profile polyline is all it needs
+    st->ls_ref = 0;
     if (m != st->stage_m)
         for (uint32_t i = 0; i < TEMPLATE_POINTS_MAX; i++) st->hints[i] = BINS_NO_HINT;
     st->stage_m = m;

@@ -178,6 +178,7 @@ typedef struct fit_result {
     uint32_t candidates;     // ridges found by the initialisation (AUTO)
     uint32_t trace_n;
     fit_trace_row trace[FIT_TRACE_MAX];
+    const char *no_ridge_why; // FIT_STOP_NO_RIDGE: why (a static string, lower case, no full stop); else NULL
 } fit_result;
 
 // Return of fit_step while there is more to do (positive so it never collides with core_err).

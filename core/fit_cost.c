@@ -199,6 +199,13 @@ static float footprint_term(fit_state *st, const pose *ps, const ridge_template 
         count++;
     }
     *count_out = count;
+    if (squared && st->stage_surface) {
+        // A template sliding off the scan would lose its worst points and look better: in the least
+        // squares, each point short of the stage's first count counts as a capped residual.
+        if (st->ls_ref == 0u) st->ls_ref = count;
+        uint32_t ref = st->ls_ref;
+        if (count < ref) return (sum + cap * cap * (float)(ref - count)) / (float)ref;
+    }
     return count ? sum / (float)count : (squared ? cap * cap : cap);
 }
 
@@ -237,6 +244,44 @@ static bool feasible(const fit_state *st, const float v[FIT_PARAMS_MAX], pose *p
         if (ps->t[i] < st->bb_lo[i] - margin || ps->t[i] > st->bb_hi[i] + margin) return false;
     }
     return true;
+}
+
+core_err fit_footprint_evidence(fit_state *st, const float v[FIT_PARAMS_MAX], fit_evidence *ev) {
+    for (uint32_t k = 0; k < 4u; k++) ev->zone[k] = 0;
+    ev->ms_feature = ev->ms_base = -1.0f;
+    ev->count = 0;
+    pose ps;
+    if (!feasible(st, v, &ps)) return CORE_OK;
+    uint32_t buf;
+    core_err e = template_for(st, v, FIT_SURFACE_M, &buf);
+    if (e == CORE_ERR_ARG) return CORE_OK;
+    if (e != CORE_OK) return e;
+    const ridge_template *t = &st->tmpl[buf];
+    if (!footprint_covers(st, &ps, v)) footprint_gather(st, &ps, v);
+    const bins *b = st->scan;
+    float half_len = 0.5f * v[FIT_LEN], half_a = 0.5f * v[FIT_A], w = v[FIT_W], cap = st->ls_cap;
+    float L2 = half_len > 0.0f ? 2.0f * half_len * half_len : 1.0f;
+    float sf = 0.0f, sb = 0.0f;
+    uint32_t count = 0;
+    for (uint32_t j = 0; j < st->fp_n; j++) {
+        uint32_t i = st->fp_idx[j];
+        float q[3] = {b->x[i], b->y[i], b->z[i]}, l[3];
+        geom_apply_inverse_point(&ps, q, l);
+        if (fm_absf(l[0]) > half_len) continue;
+        float w1 = l[0] * (l[0] - half_len) / L2, w3 = l[0] * (l[0] + half_len) / L2;
+        float yc = w1 * v[FIT_C1Y] + w3 * v[FIT_C3Y], zc = w1 * v[FIT_C1Z] + w3 * v[FIT_C3Z];
+        float ly = l[1] - yc, lz = l[2] - zc, ay = fm_absf(ly);
+        if (ay > half_a) continue;
+        float df = fm_minf(profile_distance(t, ly, lz), cap), db = fm_minf(fm_absf(lz), cap);
+        sf += df * df, sb += db * db;
+        count++;
+        uint32_t side = ly < 0.0f ? 0u : 1u;
+        if (ay >= FIT_ZONE_BASE * w) ev->zone[side * 2u] += 1u;
+        else if (ay >= FIT_ZONE_FLANK_LO * w && ay <= FIT_ZONE_FLANK_HI * w) ev->zone[side * 2u + 1u] += 1u;
+    }
+    ev->count = count;
+    if (count) ev->ms_feature = sf / (float)count, ev->ms_base = sb / (float)count;
+    return CORE_OK;
 }
 
 core_err fit_footprint_ms(fit_state *st, const float v[FIT_PARAMS_MAX], uint32_t m, float *ms, uint32_t *count) {

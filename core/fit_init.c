@@ -611,6 +611,7 @@ static core_err base_plane_lmeds(fit_state *st) {
         float med;
         sig = robust_sigma(st, &med);
     }
+    st->noise_plane = sig;
     return CORE_OK;
 }
 
@@ -674,6 +675,10 @@ core_err fit_init_auto(fit_state *st) {
     (void)angle_scan(st, &g, deg - 1.0f, deg + 1.0f, 0.25f, 1u, &deg);
     geom_at(&g, deg);
     (void)profile_build(st, &g, 1u);
+    // The quadric's residuals are inflated by other ridges outside the band, the plane's by a curved
+    // base: the smaller is the better estimate of the scanner's noise.
+    if (st->noise_plane > 0.0f && (st->noise_sigma <= 0.0f || st->noise_plane < st->noise_sigma))
+        st->noise_sigma = st->noise_plane;
     float sig = fm_maxf(st->noise_sigma, 1e-5f * st->extent);
     st->noise_sigma = sig;
     med = profile_median(st, g.nb);
@@ -681,6 +686,7 @@ core_err fit_init_auto(fit_state *st) {
     float best = fm_absf(profile_best(st, g.nb, &kb, &score));
     float thresh = fm_maxf(FIT_NOISE_K * sig, 0.3f * best);
     st->cand_n = 0;
+    st->result.no_ridge_why = "nothing stands out of the base surface's noise";
     if (best < FIT_NOISE_K * sig) return CORE_ERR_NO_RIDGE;
     for (uint32_t k = 1; k + 1u < g.nb && st->cand_n < FIT_CANDIDATES_MAX; k++) {
         const float *p = st->prof_mean;
@@ -697,7 +703,8 @@ core_err fit_init_auto(fit_state *st) {
         (void)sag;
         st->cand[st->cand_n++] = c;
     }
-    if (st->cand_n == 0u) return CORE_ERR_NO_RIDGE;
+    if (st->cand_n == 0u) return CORE_ERR_NO_RIDGE; // (reason as above: no extreme qualifies)
+    st->result.no_ridge_why = 0;
     // Strongest first (insertion sort, FIT_CANDIDATES_MAX entries).
     for (uint32_t i = 1; i < st->cand_n; i++)
         for (uint32_t j = i; j > 0u && fm_absf(st->cand[j].h0) > fm_absf(st->cand[j - 1u].h0); j--) {

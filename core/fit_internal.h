@@ -26,6 +26,12 @@ core_err fit_evaluate(fit_state *st, const float v[FIT_PARAMS_MAX], uint32_t m, 
 // the profile of T(v), and how many there are (not counted as an evaluation; m is unused: the profile
 // alone is sampled). *ms < 0 when v is infeasible.
 core_err fit_footprint_ms(fit_state *st, const float v[FIT_PARAMS_MAX], uint32_t m, float *ms, uint32_t *count);
+// Fills the evidence (fit_state.h) that the footprint holds a ridge, over the whole list (no evaluation counted).
+// Zones across, in units of the w parameter: base beyond FIT_ZONE_BASE, flanks between the other two.
+#define FIT_ZONE_BASE 1.1f
+#define FIT_ZONE_FLANK_LO 0.25f
+#define FIT_ZONE_FLANK_HI 0.8f
+core_err fit_footprint_evidence(fit_state *st, const float v[FIT_PARAMS_MAX], fit_evidence *ev);
 // Marks buffer buf as the current sample (after an accepted move).
 void fit_accept_buffer(fit_state *st, uint32_t buf);
 // Builds a rotation whose columns are axis (x), normal x axis (y), normal (z); axis made orthogonal.

@@ -37,6 +37,14 @@ typedef struct fit_minimiser {
     bool cost_valid;
 } fit_minimiser;
 
+// Evidence that the footprint holds a ridge (fit_result.c's no-ridge decision).
+typedef struct fit_evidence {
+    float ms_feature;  // mean squared capped orthogonal residual to the template profile (< 0: infeasible)
+    float ms_base;     // the same to the base alone (the template's z = 0)
+    uint32_t count;    // footprint points
+    uint32_t zone[4];  // points in the zones [base y<0, flank y<0, base y>0, flank y>0]
+} fit_evidence;
+
 // A starting point for one run.
 typedef struct fit_start {
     pose pose;                  // template local -> stored coordinates
@@ -53,6 +61,7 @@ typedef struct fit_state {
 
     // Scale of the scan (stored frame).
     float spacing, extent, noise_sigma, zspan;
+    float noise_plane;          // robust sigma about the base plane (AUTO; other ridges do not inflate it)
     float bb_lo[3], bb_hi[3];
     float r_max;                // distance cap for the nearest-point queries
     float guard_weight;         // weight of the footprint term (0: plain M, the paper's objective)
@@ -79,6 +88,7 @@ typedef struct fit_state {
     pose fp_pose;
     float fp_len, fp_a, fp_margin;
     bool fp_valid;
+    fit_evidence evidence;       // of the last finalise (the no-ridge decision)
     float ls_cap;                // cap of the least-squares residuals (outliers): from noise and spacing
 
     // Initialisation scratch: binned profile.
@@ -102,6 +112,7 @@ typedef struct fit_state {
     uint32_t stage_m;            // template points of the current stage
     uint32_t stage_sub;          // subset points of the current stage's guard
     bool stage_surface;          // the current stage minimises the footprint least squares alone
+    uint32_t ls_ref;             // footprint count at the surface stage's first evaluation (0: not yet)
     fit_minimiser mn;
     pose ref;                    // reference pose of the current stage (moves are relative to it)
     float h_sign, h_min_abs;

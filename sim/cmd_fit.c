@@ -219,9 +219,9 @@ int cmd_fit(int argc, char **argv) {
     fit_result res;
     if (st == CORE_ERR_NO_RIDGE) {
         fit_get_result(&fit_st, &res);
-        snprintf(msg, sizeof msg,
-                 "no ridge found in %s: nothing stands out of the base surface's noise (sigma %.3g mm, spacing %.3g mm)",
-                 path, (double)res.noise_sigma, (double)res.spacing);
+        snprintf(msg, sizeof msg, "no ridge found in %s: %s (noise sigma %.3g mm, spacing %.3g mm)", path,
+                 res.no_ridge_why ? res.no_ridge_why : "nothing stands out of the base surface's noise",
+                 (double)res.noise_sigma, (double)res.spacing);
         return fail(json, 1, msg);
     }
     if (st != CORE_OK) {

@@ -10,12 +10,37 @@
 #include "fit_harness.h"     // fh_load, fh_run, fh_compare
 #include "../sim/scan_io.h"  // scan_load_cloud
 
-// Tolerances (stated): h within 6% + 0.03 mm, w within 10% + 0.03 mm, axis direction within 1 deg,
-// axis offset (across, in the base) within 10% of w, normal within 1.5 deg.
-static int within(const fh_err *e, const synth_truth *t) {
-    return fabs(e->dh) <= 0.06 * fabs(t->h) + 0.03 && fabs(e->dw) <= 0.10 * t->w + 0.03 && e->angle_deg <= 1.0 &&
-           e->offset <= 0.10 * t->w && e->normal_deg <= 1.5;
+// Tolerances (stated). Every case: axis direction within 0.5 deg, normal within 1.5 deg. Per class:
+//  - in-family, noise-free-ish (the B-spline-like and cosine ridges on flat bases, the replica CMM
+//    scans, the groove): h and w within 1% + 0.01 mm, axis offset within 0.03 mm;
+//  - shape or scanner further off (gaussian, grid-oblique, tilted, twin, ball-probed narrow ridge,
+//    noisy CMM with outliers, laser scans with occlusion and 3% outliers): 2% + 0.02 mm, offset 0.05 mm;
+//  - the laser region with the ridge oblique to the stripes (30-75 deg: one flank thinned by occlusion,
+//    the other by the stripe pattern): 7% + 0.02 mm, offset 0.07 mm (a known weakness, see below);
+//  - random in-plane angles and random 3D part poses (grid-oblique sampling): 3% + 0.02 mm, offset 0.05 mm;
+//  - curved bases (the base is a quadric, the template's base a plane): 5% + 0.02 mm, offset 10% of w;
+//  - the trapezoid (flat top: outside the template family, biased by construction): 12% + 0.03 mm.
+typedef struct tol {
+    double rel, abs_mm, offset_mm;
+} tol;
+
+static tol tol_of(const char *label) {
+    static const char *const tight[] = {"replica_cmm", "bspline", "cosine", "posed", "groove", 0};
+    if (strstr(label, "trapezoid")) return (tol){0.12, 0.03, 0.05};
+    if (strstr(label, "laser seed")) return (tol){0.07, 0.02, 0.07};
+    if (!strncmp(label, "random", 6)) return (tol){0.03, 0.02, 0.05};
+    if (strstr(label, "curved") || strstr(label, "dish")) return (tol){0.05, 0.02, 0.27};
+    for (int i = 0; tight[i]; i++)
+        if (!strncmp(label, tight[i], strlen(tight[i]))) return (tol){0.01, 0.01, 0.03};
+    return (tol){0.02, 0.02, 0.05};
 }
+
+static int within_t(const fh_err *e, const synth_truth *t, tol k) {
+    return fabs(e->dh) <= k.rel * fabs(t->h) + k.abs_mm && fabs(e->dw) <= k.rel * t->w + k.abs_mm &&
+           e->angle_deg <= 0.5 && e->offset <= k.offset_mm && e->normal_deg <= 1.5;
+}
+
+static int within(const fh_err *e, const synth_truth *t) { return within_t(e, t, (tol){0.02, 0.02, 0.05}); }
 
 // The probe settings a CMM scan needs (the operator knows the tip and the report mode).
 static void probe_of(const synth_spec *s, fit_config *c) {
@@ -25,13 +50,10 @@ static void probe_of(const synth_spec *s, fit_config *c) {
     }
 }
 
-// Per-case tolerance factor: the trapezoid's flat top is outside the B-spline template family, so its
-// crest height and FWHM come out biased (reported in the table; asserted at twice the tolerance).
-static double case_factor(const char *label) { return strstr(label, "trapezoid") ? 2.0 : 1.0; }
-
-static int within_f(const fh_err *e, const synth_truth *t, double f) {
-    return fabs(e->dh) <= f * (0.06 * fabs(t->h) + 0.03) && fabs(e->dw) <= f * (0.10 * t->w + 0.03) &&
-           e->angle_deg <= 1.0 && e->offset <= 0.10 * t->w && e->normal_deg <= 1.5;
+static void print_row(const char *label, const fit_result *r, const synth_truth *t, const fh_err *e, int ok) {
+    printf("  %-24s n %5u  h %6.3f/%6.3f  w %6.3f/%6.3f  dh %+7.4f dw %+7.4f  ang %6.3f deg  off %6.4f  %4u ev %6.1f ms %s\n",
+           label, fh_cloud.n, r->h, t->h, r->w, t->w, e->dh, e->dw, e->angle_deg, e->offset, r->evaluations,
+           r->elapsed_us / 1000.0, ok ? "ok" : "OUT");
 }
 
 static void check_fit(const char *label, const synth_spec *s, fit_config *c, int expect_ok) {
@@ -45,13 +67,11 @@ static void check_fit(const char *label, const synth_spec *s, fit_config *c, int
     fit_result r;
     int st = fh_run(c, &r, 64);
     fh_err e = fh_compare(&r, &t);
-    int ok = st == CORE_OK && within_f(&e, &t, case_factor(label));
-    printf("  %-22s n %5u  h %6.3f/%6.3f  w %6.3f/%6.3f  dh %+7.4f dw %+7.4f  ang %6.3f deg  off %6.4f  %4u ev %6.1f ms %s\n",
-           label, fh_cloud.n, r.h, t.h, r.w, t.w, e.dh, e.dw, e.angle_deg, e.offset, r.evaluations,
-           r.elapsed_us / 1000.0, ok ? "ok" : "OUT");
+    int ok = st == CORE_OK && within_t(&e, &t, tol_of(label));
+    print_row(label, &r, &t, &e, ok);
     if (expect_ok) {
         CHECK(st == CORE_OK);
-        CHECK(within_f(&e, &t, case_factor(label)));
+        CHECK(within_t(&e, &t, tol_of(label)));
     }
 }
 
@@ -67,12 +87,61 @@ static void auto_accuracy_table(void) {
         fh_config(&c, FIT_STRATEGY_AUTO);
         check_fit(cases[i], &s, &c, 1);
     }
-    // Known weakness, measured and reported, not asserted: the turntable laser scan.
-    synth_spec s;
-    CHECK(synth_case("replica_laser_region", 1, &s) == 0);
+    // The turntable laser (occlusion gaps, 3% outliers, crowded stripes): region and whole scan.
+    static const char *const laser[] = {"replica_laser_region", "replica_laser_full"};
+    for (unsigned i = 0; i < 2; i++) {
+        synth_spec s;
+        CHECK(synth_case(laser[i], 1, &s) == 0);
+        fit_config c;
+        fh_config(&c, FIT_STRATEGY_AUTO);
+        check_fit(laser[i], &s, &c, 1);
+    }
+}
+
+// The laser region with other seeds (noise, outliers) and in-plane angles: the crowded stripes and the
+// occlusion then fall differently on the ridge.
+static void auto_laser_seeds_angles(void) {
+    static const double angles[] = {1.2, 30.0, 75.0, 120.0, 160.0};
+    for (int i = 0; i < 5; i++) {
+        synth_spec s;
+        CHECK(synth_case("replica_laser_region", (uint64_t)i + 2, &s) == 0);
+        s.angle_deg = angles[i];
+        char label[64];
+        snprintf(label, sizeof label, "laser seed %d, %.0f deg", i + 2, angles[i]);
+        fit_config c;
+        fh_config(&c, FIT_STRATEGY_AUTO);
+        check_fit(label, &s, &c, 1);
+    }
+}
+
+// The shipped laser region scan read from its file, against its truth sidecar.
+static void shipped_laser_scan(void) {
+    scan_read_opts o = {SCAN_FMT_AUTO, 1.0, 1};
+    scan_read_info info;
+    if (scan_load_cloud("sim/scans/replica_laser_region.xyz", &o, &fh_cloud, &info) != 0) {
+        printf("  %s\n", info.error);
+        CHECK(!"sim/scans/replica_laser_region.xyz readable");
+        return;
+    }
+    CHECK(bins_build(&fh_bins, fh_cloud.x, fh_cloud.y, fh_cloud.z, fh_cloud.n, fh_bs.cell_start, fh_bs.cursor,
+                     BINS_CELLS_MAX, 0.0f) == CORE_OK);
+    // The sidecar's numbers (sim/scans/replica_laser_region.xyz.truth.json).
+    synth_truth t;
+    memset(&t, 0, sizeof t);
+    t.h = 2.1, t.w = 2.7;
+    const double ap[3] = {106.992981871, 50.670157436, 18.0}, ad[3] = {0.999780683, 0.020942420, 0.0};
+    for (int k = 0; k < 3; k++) t.axis_point[k] = ap[k], t.axis_dir[k] = ad[k], t.normal[k] = k == 2;
     fit_config c;
     fh_config(&c, FIT_STRATEGY_AUTO);
-    check_fit("replica_laser_region", &s, &c, 0);
+    fit_result r;
+    int st = fh_run(&c, &r, 64);
+    fh_err e = fh_compare(&r, &t);
+    int ok = st == CORE_OK && within_t(&e, &t, tol_of("laser"));
+    print_row("shipped laser region", &r, &t, &e, ok);
+    CHECK(st == CORE_OK);
+    CHECK(within_t(&e, &t, tol_of("laser")));
+    // Canonical sign (fit.h): the largest component of axis_dir is positive (here x).
+    CHECK(r.axis_dir[0] > 0.99f);
 }
 
 static void auto_random_angles_and_poses(void) {
@@ -163,25 +232,32 @@ static void no_ridge_reported(void) {
     }
 }
 
-static void no_ridge_pcl_plane(void) {
+// Real scans without a ridge (PCL's test clouds, metres): each must be "no ridge found".
+static void no_ridge_pcl_scans(void) {
     const char *dir = check_shared_scans();
     if (!dir) SKIP("../shared/scans absent");
-    char path[512];
-    snprintf(path, sizeof path, "%s/pcl/sac_plane_test.pcd", dir);
-    scan_read_opts o = {SCAN_FMT_AUTO, 1000.0, 1};
-    scan_read_info info;
-    if (scan_load_cloud(path, &o, &fh_cloud, &info) != 0) {
-        printf("  %s\n", info.error);
-        SKIP("sac_plane_test.pcd not readable");
+    static const char *const files[] = {"bun0.pcd", "milk.pcd", "sac_plane_test.pcd", "noisy_slice_displaced.pcd"};
+    for (unsigned i = 0; i < 4; i++) {
+        char path[512];
+        snprintf(path, sizeof path, "%s/pcl/%s", dir, files[i]);
+        scan_read_opts o = {SCAN_FMT_AUTO, 1000.0, 1};
+        scan_read_info info;
+        if (scan_load_cloud(path, &o, &fh_cloud, &info) != 0) {
+            printf("  %s: %s\n", files[i], info.error);
+            CHECK(!"PCL scan readable");
+            continue;
+        }
+        CHECK(bins_build(&fh_bins, fh_cloud.x, fh_cloud.y, fh_cloud.z, fh_cloud.n, fh_bs.cell_start, fh_bs.cursor,
+                         BINS_CELLS_MAX, 0.0f) == CORE_OK);
+        fit_config c;
+        fh_config(&c, FIT_STRATEGY_AUTO);
+        fit_result r;
+        int st = fh_run(&c, &r, 64);
+        printf("  %-26s %5u points: %s (%s)\n", files[i], fh_cloud.n, st == CORE_ERR_NO_RIDGE ? "no ridge" : "RIDGE?",
+               r.no_ridge_why ? r.no_ridge_why : "-");
+        CHECK(st == CORE_ERR_NO_RIDGE);
+        CHECK(r.stop == FIT_STOP_NO_RIDGE && r.no_ridge_why != NULL);
     }
-    CHECK(bins_build(&fh_bins, fh_cloud.x, fh_cloud.y, fh_cloud.z, fh_cloud.n, fh_bs.cell_start, fh_bs.cursor,
-                     BINS_CELLS_MAX, 0.0f) == CORE_OK);
-    fit_config c;
-    fh_config(&c, FIT_STRATEGY_AUTO);
-    fit_result r;
-    int st = fh_run(&c, &r, 64);
-    printf("  sac_plane_test: %u points, status %d, h %.3f\n", fh_cloud.n, st, r.h);
-    CHECK(st == CORE_ERR_NO_RIDGE);
 }
 
 static void strategy_c_schedule(void) {
@@ -371,11 +447,13 @@ static void bad_arguments(void) {
 
 int main(void) {
     RUN(auto_accuracy_table);
+    RUN(auto_laser_seeds_angles);
+    RUN(shipped_laser_scan);
     RUN(auto_random_angles_and_poses);
     RUN(auto_twin_start_point);
     RUN(probe_compensation);
     RUN(no_ridge_reported);
-    RUN(no_ridge_pcl_plane);
+    RUN(no_ridge_pcl_scans);
     RUN(strategy_c_schedule);
     RUN(budgets_and_stage_timeouts);
     RUN(locked_parameters_stay);
