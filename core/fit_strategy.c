@@ -44,10 +44,10 @@ static const fit_stage stages_d[] = {
 // point-to-point distance) has a floor of about 0.4 spacing and bumps at sub-spacing scale that bias
 // w; the point-to-surface residuals have neither (the Gaussian associated feature of CMM software).
 static const fit_stage stages_auto[] = {
-    STAGE(FIT_BIT(FIT_TY) | FIT_BIT(FIT_RZ) | FIT_BIT(FIT_TZ), 0.1f, 0.25f, 1.0f, 400u, 0.1f),
-    STAGE(FIT_BIT(FIT_TZ) | FIT_BIT(FIT_RX) | FIT_BIT(FIT_RY) | FIT_BIT(FIT_TY), 0.1f, 0.25f, 1.0f, 400u, 0.1f),
-    STAGE(FIT_MASK_HW | FIT_BIT(FIT_TZ), 0.15f, 0.25f, 1.0f, 400u, 0.1f),
-    STAGE_G(FIT_MASK_PAPER | M_BEND, 0.25f, 0.5f, 0.5f, 4.0f, 1500u, 0.3f),
+    STAGE(FIT_BIT(FIT_TY) | FIT_BIT(FIT_RZ) | FIT_BIT(FIT_TZ), 0.05f, 0.25f, 1.0f, 400u, 0.1f),
+    STAGE(FIT_BIT(FIT_TZ) | FIT_BIT(FIT_RX) | FIT_BIT(FIT_RY) | FIT_BIT(FIT_TY), 0.05f, 0.25f, 1.0f, 400u, 0.1f),
+    STAGE(FIT_MASK_HW | FIT_BIT(FIT_TZ), 0.05f, 0.25f, 1.0f, 400u, 0.1f),
+    STAGE_G(FIT_MASK_PAPER | M_BEND, 0.1f, 0.5f, 0.5f, 4.0f, 1500u, 0.3f),
     STAGE_S(FIT_MASK_PAPER | M_BEND, 1.0f, 0.25f, 1500u, 0.4f),
 };
 
