@@ -38,7 +38,7 @@ for s in sim/scans/replica_laser_region.xyz sim/scans/replica_cmm_full.ply; do
     if [ $rc -le 2 ] && same_fit "$T/o.json" "$T/h.json"; then it_pass "inspect_$(basename "$s")"
     else it_fail "inspect_$(basename "$s")" "status $rc: $(cat "$T/o.err") $(cat "$T/o.json")"; fi
 done
-sim "$SCAN" "${PROBE[@]}" --w-tol 0.01 --json >"$T/o.json" 2>/dev/null; rc=$?
+sim "$SCAN" "${PROBE[@]}" --w-nom 3.2 --w-tol 0.05 --json >"$T/o.json" 2>/dev/null; rc=$?
 [ $rc = 1 ] && [ "$(json_str "$T/o.json" verdict)" = fail ] && it_pass verdict_fail_exit_1 ||
     it_fail verdict_fail_exit_1 "status $rc $(cat "$T/o.json")"
 sim "$SCAN" "${PROBE[@]}" --guard-k 100 --json >"$T/o.json" 2>/dev/null; rc=$?
