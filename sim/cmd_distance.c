@@ -14,7 +14,7 @@
 #include "../core/cloud.h"   // cloud
 #include "../core/dist.h"    // dist_template_to_scan
 #include "cmd.h"             // cmd_distance
-#include "report.h"          // report_print_error_json
+#include "json_out.h"        // cli_fail
 #include "scan_io.h"         // scan_load_cloud
 
 #define DISTANCE_REPEAT_MAX 1000000ull
@@ -31,13 +31,7 @@ static uint64_t now_ns(void) {
     return (uint64_t)ts.tv_sec * 1000000000ull + (uint64_t)ts.tv_nsec;
 }
 
-static int fail(int json, int status, const char *msg) {
-    if (json)
-        report_print_error_json(stdout, msg);
-    else
-        fprintf(stderr, "ridgefit distance: %s\n", msg);
-    return status;
-}
+static int fail(int json, int status, const char *msg) { return cli_fail("ridgefit distance", json, status, msg); }
 
 static void usage(FILE *f) {
     fprintf(f, "usage: ridgefit distance --template T --scan S [--repeat K] [--units mm|m] [--json]\n"

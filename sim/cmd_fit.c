@@ -10,6 +10,7 @@
 #include "../core/cloud.h" // cloud
 #include "../core/fit.h"   // fit_begin, fit_step
 #include "cmd.h"           // cmd_fit
+#include "json_out.h"      // cli_fail
 #include "report.h"        // report_print_json
 #include "scan_io.h"       // scan_load_cloud
 
@@ -25,11 +26,7 @@ static uint64_t mono_us(void *ctx) {
     return (uint64_t)ts.tv_sec * 1000000u + (uint64_t)ts.tv_nsec / 1000u;
 }
 
-static int fail(int json, int status, const char *msg) {
-    if (json) report_print_error_json(stdout, msg);
-    else fprintf(stderr, "ridgefit fit: %s\n", msg);
-    return status;
-}
+static int fail(int json, int status, const char *msg) { return cli_fail("ridgefit fit", json, status, msg); }
 
 static void usage(FILE *f) {
     fprintf(f,

@@ -8,31 +8,12 @@
 #include <string.h>          // strcmp
 #include "../core/cloud.h"   // cloud
 #include "cmd.h"             // cmd_info
+#include "json_out.h"        // cli_fail, json_out_str
 #include "scan_io.h"         // scan_load_cloud
 
 static cloud info_cloud; // about 770 KB: static, as the core's store is meant to be
 
-// Prints s as a JSON string (quotes included).
-static void json_string(FILE *f, const char *s) {
-    fputc('"', f);
-    for (const unsigned char *p = (const unsigned char *)s; *p; p++) {
-        if (*p == '"' || *p == '\\') fprintf(f, "\\%c", *p);
-        else if (*p < 0x20) fprintf(f, "\\u%04x", *p);
-        else fputc(*p, f);
-    }
-    fputc('"', f);
-}
-
-static int fail(int json, int status, const char *msg) {
-    if (json) {
-        printf("{\"status\": \"error\", \"error\": ");
-        json_string(stdout, msg);
-        printf("}\n");
-    } else {
-        fprintf(stderr, "ridgefit info: %s\n", msg);
-    }
-    return status;
-}
+static int fail(int json, int status, const char *msg) { return cli_fail("ridgefit info", json, status, msg); }
 
 static void usage(FILE *f) {
     fprintf(f, "usage: ridgefit info SCAN [--units mm|m] [--format auto|xyz|csv|ply|pcd] [--decimate K] [--json]\n"
@@ -123,11 +104,11 @@ int cmd_info(int argc, char **argv) {
     }
     if (json) {
         printf("{\"status\": \"ok\", \"file\": ");
-        json_string(stdout, path);
+        json_out_str(stdout, path);
         printf(", \"points\": %" PRIu64 ", \"skipped\": %" PRIu64 ", \"decimated\": %" PRIu64 ", \"decimate\": %" PRIu64
                ", \"format\": ",
                info.points, info.skipped, info.decimated, opts.decimate);
-        json_string(stdout, info.format);
+        json_out_str(stdout, info.format);
         printf(", \"units\": \"%s\", \"bbox_min\": [%.9g, %.9g, %.9g], \"bbox_max\": [%.9g, %.9g, %.9g]}\n", units, lo[0],
                lo[1], lo[2], hi[0], hi[1], hi[2]);
     } else {

@@ -11,7 +11,7 @@
 #include <stdlib.h>         // strtod, realloc
 #include <string.h>         // strcmp
 #include "../core/fit.h"    // FIT_BIT, FIT_TX
-#include "report.h"         // report_print_error_json
+#include "json_out.h"       // json_out_error
 #include "ridge_sim.h"      // rsim_session
 #include "scan_io.h"        // scan_read
 
@@ -237,7 +237,7 @@ static int option(rsim_opts *o, rsim_bus *bus, const char *a, const char *v) {
 
 static int fail(const rsim_opts *o, int status, const char *msg) {
     if (o->json)
-        report_print_error_json(stdout, msg);
+        json_out_error(stdout, msg);
     fprintf(stderr, "ridge-sim: %s\n", msg);
     return status;
 }
@@ -302,7 +302,7 @@ int main(int argc, char **argv) {
     if (rc == 0)
         rc = rsim_report(&o, &bus, &out);
     else if (o.json)
-        report_print_error_json(stdout, "no inspection: see the message on standard error");
+        json_out_error(stdout, "no inspection: see the message on standard error");
     rsim_bus_close(&bus);
     free(scan.xyz);
     return rc;

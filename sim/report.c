@@ -1,22 +1,7 @@
 // Printers of the inspection report (see report.h).
 #include "report.h" // report
 #include <string.h> // memset
-
-static void json_str(FILE *f, const char *s) {
-    fputc('"', f);
-    for (const unsigned char *p = (const unsigned char *)s; *p; p++) {
-        if (*p == '"' || *p == '\\') fprintf(f, "\\%c", *p);
-        else if (*p < 0x20) fprintf(f, "\\u%04x", *p);
-        else fputc(*p, f);
-    }
-    fputc('"', f);
-}
-
-void report_print_error_json(FILE *f, const char *msg) {
-    fprintf(f, "{\"status\": \"error\", \"error\": ");
-    json_str(f, msg);
-    fprintf(f, "}\n");
-}
+#include "json_out.h" // json_out_str
 
 void report_from_result(report *r, const fit_result *res, const char *probe, double tip_r, int with_trace) {
     memset(r, 0, sizeof *r);
@@ -52,7 +37,7 @@ static void vec(FILE *f, const char *key, const double v[3]) {
 
 void report_print_json(FILE *f, const report *r) {
     fprintf(f, "{\"status\": \"ok\", \"template\": \"ridge\", \"strategy\": ");
-    json_str(f, r->strategy ? r->strategy : "?");
+    json_out_str(f, r->strategy ? r->strategy : "?");
     fprintf(f, ", \"h\": %.6g, \"w\": %.6g", r->h, r->w);
     vec(f, "axis_point", r->axis_point);
     vec(f, "axis_dir", r->axis_dir);
@@ -60,9 +45,9 @@ void report_print_json(FILE *f, const report *r) {
     fprintf(f, ", \"M\": %.6g, \"H\": %.6g, \"D\": %.6g, \"evaluations\": %u, \"elapsed_ms\": %.3f, \"points_used\": %u",
             r->M, r->H, r->D, r->evaluations, r->elapsed_ms, r->points_used);
     fprintf(f, ", \"M_trim\": %.6g, \"rms\": %.6g, \"stop_reason\": ", r->M_trim, r->rms);
-    json_str(f, r->stop ? r->stop : "?");
+    json_out_str(f, r->stop ? r->stop : "?");
     fprintf(f, ", \"h_sigma\": %.4g, \"w_sigma\": %.4g, \"probe\": ", r->h_sigma, r->w_sigma);
-    json_str(f, r->probe ? r->probe : "surface");
+    json_out_str(f, r->probe ? r->probe : "surface");
     fprintf(f, ", \"tip_r\": %.6g", r->tip_r);
     int ph = report_pass(&r->h_tol, r->h), pw = report_pass(&r->w_tol, r->w);
     if (ph >= 0) fprintf(f, ", \"h_pass\": %s", ph ? "true" : "false");
@@ -70,7 +55,7 @@ void report_print_json(FILE *f, const report *r) {
     if (ph >= 0 || pw >= 0) fprintf(f, ", \"pass\": %s", (ph != 0 && pw != 0) ? "true" : "false");
     if (r->verdict) {
         fprintf(f, ", \"verdict\": ");
-        json_str(f, r->verdict);
+        json_out_str(f, r->verdict);
     }
     if (r->trace_n) {
         fprintf(f, ", \"trace\": [");

@@ -40,7 +40,5 @@ int report_pass(const report_tol *t, double value);
 void report_print_json(FILE *f, const report *r);
 // A readable multi-line report.
 void report_print_text(FILE *f, const report *r);
-// {"status": "error", "error": "..."} (message JSON-escaped).
-void report_print_error_json(FILE *f, const char *msg);
 
 #endif

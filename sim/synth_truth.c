@@ -3,6 +3,7 @@
 #include <stdio.h>  // fopen, fprintf, snprintf
 #include <string.h> // strerror, memset
 #include <errno.h>  // errno
+#include "json_out.h"    // json_out_str
 #include "synth_model.h" // synth_model, synth_truth_fill
 
 static void copy_name(char *dst, const char *src) {
@@ -80,19 +81,29 @@ static void json_vec(FILE *f, const char *key, const double v[3]) {
     fprintf(f, "  \"%s\": [%.9f, %.9f, %.9f],\n", key, v[0], v[1], v[2]);
 }
 
+// One "  \"key\": \"value\",\n" line of the sidecar, the value escaped.
+static void json_key_str(FILE *f, const char *key, const char *value) {
+    fprintf(f, "  \"%s\": ", key);
+    json_out_str(f, value);
+    fprintf(f, ",\n");
+}
+
 int synth_truth_write(const char *path, const synth_truth *t, char *err, size_t err_size) {
     FILE *f = fopen(path, "w");
     if (!f) {
         snprintf(err, err_size, "%s: cannot write: %s", path, strerror(errno));
         return -1;
     }
-    fprintf(f, "{\n  \"case\": \"%s\",\n", t->case_name);
+    fprintf(f, "{\n");
+    json_key_str(f, "case", t->case_name);
     fprintf(f, "  \"h\": %.9f,\n  \"w\": %.9f,\n", t->h, t->w);
     json_vec(f, "axis_point", t->axis_point);
     json_vec(f, "axis_dir", t->axis_dir);
     json_vec(f, "normal", t->normal);
     fprintf(f, "  \"ridge_len\": %.6f,\n", t->ridge_len);
-    fprintf(f, "  \"profile\": \"%s\",\n  \"scanner\": \"%s\",\n  \"mode\": \"%s\",\n", t->profile, t->scanner, t->output);
+    json_key_str(f, "profile", t->profile);
+    json_key_str(f, "scanner", t->scanner);
+    json_key_str(f, "mode", t->output);
     fprintf(f, "  \"tip_r\": %.6g,\n  \"noise_sigma\": %.6g,\n  \"outlier_frac\": %.6g,\n  \"quant_z\": %.6g,\n",
             t->tip_r, t->noise_sigma, t->outlier_frac, t->quant_z);
     fprintf(f, "  \"grid_step\": %.6g,\n  \"seed\": %llu,\n", t->grid_step, (unsigned long long)t->seed);
