@@ -3,7 +3,7 @@
 // exactly as they were. The fit's storage (cloud, grid, fit state) is static too.
 #include <math.h>              // isfinite
 #include <string.h>            // memcpy
-#include "../core/bins.h"      // bins_build
+#include "../core/bins.h"      // bins_build_cloud
 #include "../core/cloud.h"     // cloud_append
 #include "../core/fit.h"       // fit_begin, fit_step
 #include "../hal/clock.h"      // clock_now_us
@@ -17,6 +17,7 @@
 
 static cloud app_cloud;
 static bins_storage app_bins_store;
+static uint8_t app_safe[CLOUD_POINTS_MAX]; // safe radii of the scan: warm-started queries end at once
 static bins app_bins;
 static fit_state app_fit;
 static fit_result app_fres;
@@ -486,8 +487,7 @@ static void fit_begin_now(uint64_t now_us) {
     fit_config cfg;
     core_err e = cloud_finalize(&app_cloud);
     if (e == CORE_OK)
-        e = bins_build(&app_bins, app_cloud.x, app_cloud.y, app_cloud.z, app_cloud.n, app_bins_store.cell_start,
-                       app_bins_store.cursor, BINS_CELLS_MAX, 0.0f);
+        e = bins_build_cloud(&app_bins, &app_cloud, &app_bins_store, app_safe);
     if (e == CORE_OK) {
         fit_config_from_params(&cfg, &app.p);
         e = fit_begin(&app_fit, &cfg, &app_bins);

@@ -426,6 +426,13 @@ core_err bins_attach_safe(bins *b, uint8_t *safe) {
     return CORE_OK;
 }
 
+core_err bins_build_cloud(bins *b, cloud *c, bins_storage *s, uint8_t *safe) {
+    if (!c || !s) return CORE_ERR_ARG;
+    core_err e = bins_build(b, c->x, c->y, c->z, c->n, s->cell_start, s->cursor, BINS_CELLS_MAX, 0.0f);
+    if (e == CORE_OK && safe) e = bins_attach_safe(b, safe);
+    return e;
+}
+
 float bins_nearest_brute(const bins *b, float qx, float qy, float qz) {
     CORE_ASSERT(b != 0 && b->n > 0u);
     float best2 = BINS_INF;

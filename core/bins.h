@@ -6,6 +6,7 @@
 #define CORE_BINS_H
 
 #include <stdint.h> // uint32_t
+#include "cloud.h"  // cloud
 #include "config.h" // BINS_CELLS_MAX, BINS_AXIS_MAX, CLOUD_POINTS_MAX
 #include "err.h"    // core_err
 
@@ -64,6 +65,14 @@ core_err bins_build(bins *b, float *x, float *y, float *z, uint32_t n,
 // @retval CORE_OK
 // @retval CORE_ERR_ARG  NULL, or b not built
 core_err bins_attach_safe(bins *b, uint8_t *safe);
+
+// The one way to index a scan: bins_build over the cloud's points (permuted in place in c, the cell
+// count chosen from the density, up to BINS_CELLS_MAX cells in s), then, when safe is not NULL,
+// bins_attach_safe with safe (c->n bytes, e.g. a static uint8_t[CLOUD_POINTS_MAX]) so warm-started
+// queries near the surface end at once. b keeps pointers into c, s and safe: they must outlive it.
+// @retval CORE_OK
+// @retval CORE_ERR_ARG, CORE_ERR_EMPTY, CORE_ERR_NAN, CORE_ERR_CAPACITY  as bins_build (b, c, s NULL: ARG)
+core_err bins_build_cloud(bins *b, cloud *c, bins_storage *s, uint8_t *safe);
 
 // Distance from q to its nearest point, exact to float rounding for any finite q, however far away.
 // r_max caps the search: when no point lies within r_max the result is r_max (bounded cost,

@@ -10,7 +10,7 @@
 #include <stdlib.h>          // strtoull
 #include <string.h>          // strcmp
 #include <time.h>            // clock_gettime
-#include "../core/bins.h"    // bins_build, bins_attach_safe
+#include "../core/bins.h"    // bins_build_cloud
 #include "../core/cloud.h"   // cloud
 #include "../core/dist.h"    // dist_template_to_scan
 #include "cmd.h"             // cmd_distance
@@ -107,9 +107,7 @@ int cmd_distance(int argc, char **argv) {
     }
     bins b;
     uint64_t t0 = now_ns();
-    core_err e = bins_build(&b, dist_scan.x, dist_scan.y, dist_scan.z, dist_scan.n, dist_cells.cell_start,
-                            dist_cells.cursor, BINS_CELLS_MAX, 0.0f);
-    if (e == CORE_OK) e = bins_attach_safe(&b, dist_safe);
+    core_err e = bins_build_cloud(&b, &dist_scan, &dist_cells, dist_safe);
     uint64_t build_ns = now_ns() - t0;
     if (e != CORE_OK) {
         snprintf(msg, sizeof msg, "bins over the scan: %s", core_err_str(e));

@@ -6,7 +6,7 @@
 #include <stdlib.h>        // strtod, strtoul
 #include <string.h>        // strcmp
 #include <time.h>          // clock_gettime
-#include "../core/bins.h"  // bins_build
+#include "../core/bins.h"  // bins_build_cloud
 #include "../core/cloud.h" // cloud
 #include "../core/fit.h"   // fit_begin, fit_step
 #include "cmd.h"           // cmd_fit
@@ -16,6 +16,7 @@
 
 static cloud fit_cloud;
 static bins_storage fit_bins_storage;
+static uint8_t fit_safe[CLOUD_POINTS_MAX]; // safe radii: warm-started queries end at once
 static fit_state fit_st;
 static report fit_report;
 
@@ -190,8 +191,7 @@ int cmd_fit(int argc, char **argv) {
     scan_read_info info;
     if (scan_load_cloud(path, &opts, &fit_cloud, &info) != 0) return fail(json, 1, info.error);
     bins b;
-    core_err e = bins_build(&b, fit_cloud.x, fit_cloud.y, fit_cloud.z, fit_cloud.n, fit_bins_storage.cell_start,
-                            fit_bins_storage.cursor, BINS_CELLS_MAX, 0.0f);
+    core_err e = bins_build_cloud(&b, &fit_cloud, &fit_bins_storage, fit_safe);
     if (e != CORE_OK) {
         snprintf(msg, sizeof msg, "%s: cannot index the points: %s", path, core_err_str(e));
         return fail(json, 1, msg);

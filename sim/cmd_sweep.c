@@ -9,7 +9,7 @@
 #include <stdlib.h>        // strtod
 #include <string.h>        // strcmp
 #include <time.h>          // clock_gettime
-#include "../core/bins.h"  // bins_build
+#include "../core/bins.h"  // bins_build_cloud
 #include "../core/cloud.h" // cloud
 #include "../core/fit.h"   // fit_measure_params
 #include "cmd.h"           // cmd_sweep
@@ -19,6 +19,7 @@
 
 static cloud sw_cloud;
 static bins_storage sw_bs;
+static uint8_t sw_safe[CLOUD_POINTS_MAX]; // safe radii: warm-started queries end at once
 static fit_state sw_st;
 static double sw_M[SWEEP_N_MAX * SWEEP_N_MAX], sw_H[SWEEP_N_MAX * SWEEP_N_MAX];
 
@@ -184,8 +185,7 @@ int cmd_sweep(int argc, char **argv) {
         return 1;
     }
     bins b;
-    if (bins_build(&b, sw_cloud.x, sw_cloud.y, sw_cloud.z, sw_cloud.n, sw_bs.cell_start, sw_bs.cursor, BINS_CELLS_MAX,
-                   0.0f) != CORE_OK) {
+    if (bins_build_cloud(&b, &sw_cloud, &sw_bs, sw_safe) != CORE_OK) {
         fprintf(stderr, "ridgefit sweep: %s: cannot index the points\n", path);
         return 1;
     }
