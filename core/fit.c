@@ -130,6 +130,7 @@ core_err fit_begin(fit_state *st, const fit_config *cfg, const bins *scan) {
     if (scan->n == 0u) return CORE_ERR_EMPTY;
     e = fit_init_scale(st);
     if (e != CORE_OK) return e;
+    fit_profile_init(st);
     st->stages = fit_strategy_stages(st->cfg.strategy, &st->stages_n);
     if (st->cfg.has_start) {
         e = begin_from_params(st, &st->cfg.start);

@@ -10,8 +10,6 @@
 #include "fit_internal.h" // fit_state, fit_evaluate
 #include "fmath.h"        // fm_absf, fm_sqrtf
 
-// Binary search steps over the profile polyline: 2^16 > RIDGE_PROFILE_SAMPLES_MAX.
-#define FIT_PROFILE_SEARCH_STEPS 16u
 // The foot band the least squares leaves out, as fractions of |h| above the base.
 #define FIT_FOOT_LO 0.04f
 #define FIT_FOOT_HI 0.25f
@@ -64,59 +62,105 @@ static bool intrinsics_equal(const float a[FIT_PARAMS_MAX], const float b[FIT_PA
     return true;
 }
 
-// Orthogonal distance in the local (y, z) plane from (y, z) to the profile polyline (flat
-// continuation beyond its ends): the segment under y first, then a walk outwards on both sides that
-// stops once a segment's nearer end is farther across than the best distance so far (no segment
-// beyond can be nearer), so it is exact and usually visits a few segments. Bounded by prof_n.
-static float profile_distance(const ridge_template *t, float y, float z) {
-    uint32_t n = t->prof_n;
-    if (n < 2u) return fm_absf(z - (n ? t->prof_z[0] : 0.0f));
-    const float *py = t->prof_y, *pz = t->prof_z;
-    if (y <= py[0] || y >= py[n - 1u]) { // on a flat wing: the wing itself, or a nearer flank
-        uint32_t e = y <= py[0] ? 0u : n - 1u;
-        float best = fm_absf(z - pz[e]);
-        if (e == 0u) {
-            for (uint32_t k = 0; k + 1u < n && py[k] - y < best; k++) {
-                float dy = py[k] - y, dz = pz[k] - z;
-                best = fm_minf(best, fm_sqrtf(dy * dy + dz * dz));
-            }
-        } else {
-            for (uint32_t k = n - 1u; k > 0u && y - py[k] < best; k--) {
-                float dy = py[k] - y, dz = pz[k] - z;
-                best = fm_minf(best, fm_sqrtf(dy * dy + dz * dz));
-            }
-        }
-        return best;
-    }
-    uint32_t lo = 0, hi = n - 1u;
-    for (uint32_t it = 0; it < FIT_PROFILE_SEARCH_STEPS && hi - lo > 1u; it++) {
-        uint32_t mid = (lo + hi) / 2u;
-        if (py[mid] <= y) lo = mid;
-        else hi = mid;
-    }
-    float best = FIT_COST_INFEASIBLE;
-    // Segment k joins vertices k and k + 1; distance squared from (y, z).
-    for (uint32_t side = 0; side < 2u; side++) {
-        for (uint32_t step = 0; step < n; step++) {
-            uint32_t k;
-            if (side == 0u) {
-                if (step > lo) break;
-                k = lo - step;
-                if (step > 0u && y - py[k + 1u] > best) break;
-            } else {
-                k = lo + 1u + step;
-                if (k + 1u >= n) break;
-                if (py[k] - y > best) break;
-            }
-            float ey = py[k + 1u] - py[k], ez = pz[k + 1u] - pz[k];
-            float qy = y - py[k], qz = z - pz[k];
-            float L2 = ey * ey + ez * ez;
-            float f = L2 > 0.0f ? fm_clampf((qy * ey + qz * ez) / L2, 0.0f, 1.0f) : 0.0f;
-            float dy = qy - f * ey, dz = qz - f * ez;
-            best = fm_minf(best, fm_sqrtf(dy * dy + dz * dz));
+// The footprint residuals' profile model. The undilated profile of (h, w) is the unit bump (h = w = 1,
+// sampled once by fit_profile_init) scaled by w across and h up, with the flat base z = 0 beyond it
+// (ridge.h: the curve is exactly z = 0 for |y| >= 1.031 w, whatever a), so a change of h or w costs a
+// rescale of a short polyline (and, for a ball tip, its envelope by ridge_profile_dilate), never a
+// template sample. Every FIT_UNIT_STRIDE-th vertex of the sampler's dense polyline is kept: the chord
+// error of the coarser line is below 1e-3 of the bump's width, far under any fit tolerance, and the
+// envelope's cost goes with the square of the vertex count.
+#define FIT_UNIT_STRIDE 2u
+void fit_profile_init(fit_state *st) {
+    ridge_shape s;
+    ridge_shape_straight(&s, 1.0f, 1.0f, RIDGE_A_OVER_W_MIN, 1.0f);
+    ridge_template *t = &st->tmpl[0];
+    st->tkey_valid[0] = false;
+    st->unit_n = 0;
+    st->ps_valid = false;
+    // A fixed valid shape: the sampler cannot refuse it (unit_n = 0 would make every residual |z|).
+    if (ridge_sample(&s, FIT_SURFACE_M, t) != CORE_OK || t->prof_n < 2u) return;
+    uint32_t n = 0;
+    for (uint32_t k = 0; k < t->prof_n; k += FIT_UNIT_STRIDE) st->unit_y[n] = t->prof_y[k], st->unit_z[n++] = t->prof_z[k];
+    if (st->unit_y[n - 1u] < t->prof_y[t->prof_n - 1u])
+        st->unit_y[n] = t->prof_y[t->prof_n - 1u], st->unit_z[n++] = t->prof_z[t->prof_n - 1u];
+    st->unit_n = n;
+}
+
+// The probed profile of (h, w) as a polyline (the config's probe: the profile itself, the ball-centre
+// envelope, or that moved down by r), with its segment vectors and inverse squared lengths (cached).
+static void profile_scale(fit_state *st, float h, float w) {
+    if (st->ps_valid && st->ps_h == h && st->ps_w == w) return;
+    uint32_t n = st->unit_n;
+    for (uint32_t k = 0; k < n; k++) st->ps_y[k] = w * st->unit_y[k], st->ps_z[k] = h * st->unit_z[k];
+    if (st->cfg.probe != RIDGE_PROBE_SURFACE && st->cfg.tip_r > 0.0f && n >= 2u) {
+        // ps_ey / ps_ez take the envelope, then it goes back (ridge_profile_dilate keeps <= n vertices).
+        uint32_t n_env = 0;
+        if (ridge_profile_dilate(st->ps_y, st->ps_z, n, st->cfg.tip_r, st->cfg.probe == RIDGE_PROBE_VERTICAL,
+                                 st->ps_ey, st->ps_ez, RIDGE_PROFILE_SAMPLES_MAX, &n_env) == CORE_OK) {
+            for (uint32_t k = 0; k < n_env; k++) st->ps_y[k] = st->ps_ey[k], st->ps_z[k] = st->ps_ez[k];
+            n = n_env;
         }
     }
-    return best;
+    st->ps_n = n;
+    for (uint32_t k = 0; k + 1u < n; k++) {
+        float ey = st->ps_y[k + 1u] - st->ps_y[k], ez = st->ps_z[k + 1u] - st->ps_z[k];
+        float L2 = ey * ey + ez * ez;
+        st->ps_ey[k] = ey, st->ps_ez[k] = ez;
+        st->ps_il2[k] = L2 > 0.0f ? 1.0f / L2 : 0.0f;
+    }
+    st->ps_h = h, st->ps_w = w;
+    st->ps_valid = true;
+}
+
+static float segment_d2(const fit_state *st, uint32_t k, float y, float z) {
+    float qy = y - st->ps_y[k], qz = z - st->ps_z[k];
+    float ey = st->ps_ey[k], ez = st->ps_ez[k];
+    float f = fm_clampf((qy * ey + qz * ez) * st->ps_il2[k], 0.0f, 1.0f);
+    float dy = qy - f * ey, dz = qz - f * ez;
+    return dy * dy + dz * dz;
+}
+
+// Binary search steps over the profile polyline: 2^16 > RIDGE_PROFILE_SAMPLES_MAX.
+#define FIT_PROFILE_SEARCH_STEPS 16u
+
+// Orthogonal distance in the local (y, z) plane from (y, z) to the probed profile polyline
+// (profile_scale done; flat continuation beyond its ends), at most cap: the segment under y, then a
+// walk outwards on both sides that stops once a segment's nearer end is farther across than the best
+// distance so far (or the cap): exact below the cap, usually a few segments. Bounded by ps_n.
+static float profile_distance(const fit_state *st, float y, float z, float cap) {
+    uint32_t n = st->ps_n;
+    const float *py = st->ps_y, *pz = st->ps_z;
+    if (n < 2u) return fm_minf(fm_absf(z), cap);
+    float best2 = cap * cap;
+    uint32_t right, left; // first segment to try on each side (left: UINT32_MAX for none)
+    if (y <= py[0]) {
+        best2 = fm_minf(best2, (z - pz[0]) * (z - pz[0]));
+        right = 0u, left = UINT32_MAX;
+    } else if (y >= py[n - 1u]) {
+        best2 = fm_minf(best2, (z - pz[n - 1u]) * (z - pz[n - 1u]));
+        right = n, left = n - 2u;
+    } else {
+        uint32_t lo = 0, hi = n - 1u;
+        for (uint32_t it = 0; it < FIT_PROFILE_SEARCH_STEPS && hi - lo > 1u; it++) {
+            uint32_t mid = (lo + hi) / 2u;
+            if (py[mid] <= y) lo = mid;
+            else hi = mid;
+        }
+        best2 = fm_minf(best2, segment_d2(st, lo, y, z));
+        right = lo + 1u, left = lo > 0u ? lo - 1u : UINT32_MAX;
+    }
+    for (uint32_t j = right; j + 1u < n; j++) {
+        float dy = py[j] - y;
+        if (dy > 0.0f && dy * dy >= best2) break;
+        best2 = fm_minf(best2, segment_d2(st, j, y, z));
+    }
+    for (uint32_t j = left, s = 0; j != UINT32_MAX && s < n; j--, s++) {
+        float dy = y - py[j + 1u];
+        if (dy > 0.0f && dy * dy >= best2) break;
+        best2 = fm_minf(best2, segment_d2(st, j, y, z));
+        if (j == 0u) break;
+    }
+    return fm_sqrtf(best2);
 }
 
 // Collects the subset points near the template at pose ps (within a margin of its footprint) into
@@ -166,8 +210,8 @@ static bool footprint_covers(const fit_state *st, const pose *ps, const float v[
 // (|x| <= len/2, |y - bend| <= a/2), every `stride`-th, the orthogonal (y, z) distance to the profile,
 // capped at `cap`; the mean of d (squared = false) or d^2 (true), and the count. A template with no
 // scan point under it scores the cap.
-static float footprint_term(fit_state *st, const pose *ps, const ridge_template *t, const float v[FIT_PARAMS_MAX],
-                            uint32_t nsub, bool squared, float cap, uint32_t *count_out) {
+static float footprint_term(fit_state *st, const pose *ps, const float v[FIT_PARAMS_MAX], uint32_t nsub,
+                            bool squared, float cap, uint32_t *count_out) {
     // Least squares (squared): the foot band of the data, between foot_lo and foot_hi above the base
     // (towards the crest), is left out: there profile families differ most (soft or sharp feet),
     // and neither the crest height nor the FWHM depends on it; base, flanks and crest remain.
@@ -175,6 +219,7 @@ static float footprint_term(fit_state *st, const pose *ps, const ridge_template 
     float foot_lo = fm_maxf(FIT_FOOT_LO * ha, 3.0f * st->noise_sigma), foot_hi = FIT_FOOT_HI * ha;
     if (!squared) foot_lo = foot_hi = 0.0f;
     if (!footprint_covers(st, ps, v)) footprint_gather(st, ps, v);
+    profile_scale(st, v[FIT_H], v[FIT_W]);
     const bins *b = st->scan;
     float half_len = 0.5f * v[FIT_LEN], half_a = 0.5f * v[FIT_A];
     float L2 = half_len > 0.0f ? 2.0f * half_len * half_len : 1.0f; // (len^2)/2
@@ -194,7 +239,7 @@ static float footprint_term(fit_state *st, const pose *ps, const ridge_template 
         if (fm_absf(ly) > half_a) continue;
         float zl = hs * (l[2] - zc);
         if (zl > foot_lo && zl < foot_hi) continue;
-        float d = fm_minf(profile_distance(t, ly, l[2] - zc), cap);
+        float d = profile_distance(st, ly, l[2] - zc, cap);
         sum += squared ? d * d : d;
         count++;
     }
@@ -252,12 +297,8 @@ core_err fit_footprint_evidence(fit_state *st, const float v[FIT_PARAMS_MAX], fi
     ev->count = 0;
     pose ps;
     if (!feasible(st, v, &ps)) return CORE_OK;
-    uint32_t buf;
-    core_err e = template_for(st, v, FIT_SURFACE_M, &buf);
-    if (e == CORE_ERR_ARG) return CORE_OK;
-    if (e != CORE_OK) return e;
-    const ridge_template *t = &st->tmpl[buf];
     if (!footprint_covers(st, &ps, v)) footprint_gather(st, &ps, v);
+    profile_scale(st, v[FIT_H], v[FIT_W]);
     const bins *b = st->scan;
     float half_len = 0.5f * v[FIT_LEN], half_a = 0.5f * v[FIT_A], w = v[FIT_W], cap = st->ls_cap;
     float L2 = half_len > 0.0f ? 2.0f * half_len * half_len : 1.0f;
@@ -272,7 +313,7 @@ core_err fit_footprint_evidence(fit_state *st, const float v[FIT_PARAMS_MAX], fi
         float yc = w1 * v[FIT_C1Y] + w3 * v[FIT_C3Y], zc = w1 * v[FIT_C1Z] + w3 * v[FIT_C3Z];
         float ly = l[1] - yc, lz = l[2] - zc, ay = fm_absf(ly);
         if (ay > half_a) continue;
-        float df = fm_minf(profile_distance(t, ly, lz), cap), db = fm_minf(fm_absf(lz), cap);
+        float df = profile_distance(st, ly, lz, cap), db = fm_minf(fm_absf(lz), cap);
         sf += df * df, sb += db * db;
         count++;
         uint32_t side = ly < 0.0f ? 0u : 1u;
@@ -290,11 +331,7 @@ core_err fit_footprint_ms(fit_state *st, const float v[FIT_PARAMS_MAX], uint32_t
     *count = 0;
     pose ps;
     if (!feasible(st, v, &ps)) return CORE_OK;
-    uint32_t buf;
-    core_err e = template_for(st, v, FIT_SURFACE_M, &buf);
-    if (e == CORE_ERR_ARG) return CORE_OK;
-    if (e != CORE_OK) return e;
-    *ms = footprint_term(st, &ps, &st->tmpl[buf], v, st->sub_n, true, st->ls_cap, count);
+    *ms = footprint_term(st, &ps, v, st->sub_n, true, st->ls_cap, count);
     return CORE_OK;
 }
 
@@ -309,20 +346,20 @@ core_err fit_evaluate(fit_state *st, const float v[FIT_PARAMS_MAX], uint32_t m, 
     *buf = st->tcur;
     pose ps;
     if (!feasible(st, v, &ps)) return CORE_OK;
+    if (st->stage_surface && nsub > 0u) {
+        // The refinement's objective: least squares of the footprint's orthogonal residuals alone
+        // (a Gaussian associated feature); M is not evaluated (the stage's start value is carried),
+        // nor is a template sampled (the profile model needs none).
+        uint32_t count;
+        *cost = footprint_term(st, &ps, v, nsub, true, st->ls_cap, &count);
+        *M = M_carried;
+        return CORE_OK;
+    }
     uint32_t use;
     core_err e = template_for(st, v, m, &use);
     if (e == CORE_ERR_ARG) return CORE_OK; // a shape the sampler refuses (cusp, too bent): infeasible
     if (e != CORE_OK) return e;
     const ridge_template *t = &st->tmpl[use];
-    if (st->stage_surface && nsub > 0u) {
-        // The refinement's objective: least squares of the footprint's orthogonal residuals alone
-        // (a Gaussian associated feature); M is not evaluated (the stage's start value is carried).
-        uint32_t count;
-        *cost = footprint_term(st, &ps, t, v, nsub, true, st->ls_cap, &count);
-        *M = M_carried;
-        *buf = use;
-        return CORE_OK;
-    }
     uint32_t mt = t->m < m ? t->m : m;
     geom_apply(&ps, t->x, t->y, t->z, mt, st->wx, st->wy, st->wz);
     float sum = 0.0f;
@@ -334,7 +371,7 @@ core_err fit_evaluate(fit_state *st, const float v[FIT_PARAMS_MAX], uint32_t m, 
     if (nsub > 0u && st->guard_weight > 0.0f) {
         uint32_t count;
         c += st->guard_weight * st->stages[st->stage].guard *
-             footprint_term(st, &ps, t, v, nsub, false, st->r_max, &count);
+             footprint_term(st, &ps, v, nsub, false, st->r_max, &count);
     }
     *M = mean;
     *cost = c;

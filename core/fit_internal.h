@@ -16,6 +16,8 @@
 void fit_pose_of(const pose *ref, const float v[FIT_PARAMS_MAX], pose *out);
 // The ridge_shape of the intrinsic entries of v, with the config's probe and tip radius.
 void fit_shape_of(const fit_state *st, const float v[FIT_PARAMS_MAX], ridge_shape *s);
+// Samples the unit profile bump the footprint residuals use (fit_begin, after fit_init_scale).
+void fit_profile_init(fit_state *st);
 // Evaluates the objective at v with m template points and nsub footprint-guard points (0: plain M).
 // On success *buf is the template buffer holding T(v) (st->tcur, or the other when v resampled).
 // Counts one evaluation. Returns CORE_OK (cost FIT_COST_INFEASIBLE when v is out of the scan's box)

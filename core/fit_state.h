@@ -89,6 +89,15 @@ typedef struct fit_state {
     float fp_len, fp_a, fp_margin;
     bool fp_valid;
     fit_evidence evidence;       // of the last finalise (the no-ridge decision)
+
+    // Profile model of the footprint residuals (fit_cost.c): the unit bump (h = w = 1, undilated,
+    // sampled once by fit_begin), and the probed profile of (ps_h, ps_w) built from it.
+    uint32_t unit_n, ps_n;
+    float unit_y[RIDGE_PROFILE_SAMPLES_MAX], unit_z[RIDGE_PROFILE_SAMPLES_MAX];
+    bool ps_valid;
+    float ps_h, ps_w;
+    float ps_y[RIDGE_PROFILE_SAMPLES_MAX], ps_z[RIDGE_PROFILE_SAMPLES_MAX];
+    float ps_ey[RIDGE_PROFILE_SAMPLES_MAX], ps_ez[RIDGE_PROFILE_SAMPLES_MAX], ps_il2[RIDGE_PROFILE_SAMPLES_MAX];
     float ls_cap;                // cap of the least-squares residuals (outliers): from noise and spacing
 
     // Initialisation scratch: binned profile.
