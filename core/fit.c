@@ -55,7 +55,7 @@ static void start_stage(fit_state *st) {
     st->stage_sub = sub;
     st->stage_evals = 0;
     st->stage_t0 = now(st);
-    fit_min_start(st, sg->free_mask, sg->step_scale);
+    fit_min_start(st, sg->free_mask, sg->step_scale, sg->tol_scale);
 }
 
 static void start_run(fit_state *st) {

@@ -134,6 +134,8 @@ typedef struct fit_stage {
                               // the fit has no time budget); forces the next stage, as in the paper
     bool surface_only;        // objective: the footprint's orthogonal least squares alone, no M (AUTO's
                               // and D's refinement; needs scan_fraction > 0 and the footprint guard on)
+    float tol_scale;          // convergence tolerances times this (>= 1: a coarse stage that only hands
+                              // a near optimum to a finer one stops sooner; 0 counts as 1)
 } fit_stage;
 
 // The stage table of a strategy (count written to *n). Never NULL for a valid strategy.

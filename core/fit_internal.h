@@ -41,7 +41,7 @@ void fit_accept_buffer(fit_state *st, uint32_t buf);
 bool fit_frame_from(const float axis[3], const float normal[3], float R[9]);
 
 // --- fit_minimise.c: the pattern search ---
-void fit_min_start(fit_state *st, uint32_t free_mask, float step_scale);
+void fit_min_start(fit_state *st, uint32_t free_mask, float step_scale, float tol_scale);
 // One evaluation of the search. Returns 1 when converged, 0 to go on, a negative core_err on error.
 int fit_min_iterate(fit_state *st);
 

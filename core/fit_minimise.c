@@ -14,13 +14,13 @@ static uint32_t next_free(uint32_t mask, uint32_t k) {
     return k;
 }
 
-void fit_min_start(fit_state *st, uint32_t free_mask, float step_scale) {
+void fit_min_start(fit_state *st, uint32_t free_mask, float step_scale, float tol_scale) {
     fit_minimiser *mn = &st->mn;
     uint32_t all = FIT_BIT(FIT_PARAM_COUNT) - 1u;
     mn->free_mask = free_mask & ~st->cfg.lock_mask & all;
     for (uint32_t p = 0; p < FIT_PARAM_COUNT; p++) {
         mn->step[p] = fm_minf(st->base_step[p] * step_scale, st->step_max[p]);
-        mn->tol[p] = st->base_tol[p];
+        mn->tol[p] = st->base_tol[p] * (tol_scale > 1.0f ? tol_scale : 1.0f);
         mn->lo[p] = st->lo[p];
         mn->hi[p] = st->hi[p];
         if (!(mn->step[p] > mn->tol[p])) mn->step[p] = 2.0f * mn->tol[p];

@@ -5,10 +5,13 @@
 // the fit a time budget, so a stuck stage hands over to the next, as the paper's timeouts did.
 #include "fit_internal.h" // fit_stage, fit_strategy_stages
 
-#define STAGE(mask, tf, sf, scale, evals, tfrac) {(mask), (tf), (sf), (scale), 1.0f, (evals), (tfrac), false}
-#define STAGE_G(mask, tf, sf, scale, g, evals, tfrac) {(mask), (tf), (sf), (scale), (g), (evals), (tfrac), false}
+#define STAGE(mask, tf, sf, scale, evals, tfrac) {(mask), (tf), (sf), (scale), 1.0f, (evals), (tfrac), false, 1.0f}
+// AUTO's coarse stages: tolerances FIT_COARSE_TOL times the fit's (the last stage refines everything).
+#define FIT_COARSE_TOL 8.0f
+#define STAGE_C(mask, tf, sf, scale, g, evals, tfrac) \
+    {(mask), (tf), (sf), (scale), (g), (evals), (tfrac), false, FIT_COARSE_TOL}
 // A refinement stage on the footprint's orthogonal least squares alone (template_fraction unused).
-#define STAGE_S(mask, sf, scale, evals, tfrac) {(mask), 1.0f, (sf), (scale), 1.0f, (evals), (tfrac), true}
+#define STAGE_S(mask, sf, scale, evals, tfrac) {(mask), 1.0f, (sf), (scale), 1.0f, (evals), (tfrac), true, 1.0f}
 #define M_POS (FIT_MASK_TRANS)
 #define M_ROT (FIT_MASK_ROT)
 #define M_BEND (FIT_BIT(FIT_C1Z) | FIT_BIT(FIT_C3Z))
@@ -44,10 +47,10 @@ static const fit_stage stages_d[] = {
 // point-to-point distance) has a floor of about 0.4 spacing and bumps at sub-spacing scale that bias
 // w; the point-to-surface residuals have neither (the Gaussian associated feature of CMM software).
 static const fit_stage stages_auto[] = {
-    STAGE(FIT_BIT(FIT_TY) | FIT_BIT(FIT_RZ) | FIT_BIT(FIT_TZ), 0.05f, 0.25f, 1.0f, 400u, 0.1f),
-    STAGE(FIT_BIT(FIT_TZ) | FIT_BIT(FIT_RX) | FIT_BIT(FIT_RY) | FIT_BIT(FIT_TY), 0.05f, 0.25f, 1.0f, 400u, 0.1f),
-    STAGE(FIT_MASK_HW | FIT_BIT(FIT_TZ), 0.05f, 0.25f, 1.0f, 400u, 0.1f),
-    STAGE_G(FIT_MASK_PAPER | M_BEND, 0.1f, 0.5f, 0.5f, 4.0f, 1500u, 0.3f),
+    STAGE_C(FIT_BIT(FIT_TY) | FIT_BIT(FIT_RZ) | FIT_BIT(FIT_TZ), 0.05f, 0.25f, 1.0f, 1.0f, 400u, 0.1f),
+    STAGE_C(FIT_BIT(FIT_TZ) | FIT_BIT(FIT_RX) | FIT_BIT(FIT_RY) | FIT_BIT(FIT_TY), 0.05f, 0.25f, 1.0f, 1.0f, 400u, 0.1f),
+    STAGE_C(FIT_MASK_HW | FIT_BIT(FIT_TZ), 0.05f, 0.25f, 1.0f, 1.0f, 400u, 0.1f),
+    STAGE_C(FIT_MASK_PAPER | M_BEND, 0.1f, 0.5f, 0.5f, 4.0f, 1500u, 0.3f),
     STAGE_S(FIT_MASK_PAPER | M_BEND, 1.0f, 0.25f, 1500u, 0.4f),
 };
 
