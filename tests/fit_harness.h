@@ -8,7 +8,7 @@
 #include <stdio.h>         // printf
 #include <string.h>        // memset
 #include <time.h>          // clock_gettime
-#include "../core/bins.h"  // bins_build
+#include "../core/bins.h"  // bins_build_cloud
 #include "../core/cloud.h" // cloud
 #include "../core/fit.h"   // fit_begin, fit_step
 #include "../sim/synth.h"  // synth_generate
@@ -16,6 +16,7 @@
 static cloud fh_cloud;
 static bins_storage fh_bs;
 static bins fh_bins;
+static uint8_t fh_safe[CLOUD_POINTS_MAX]; // safe radii: warm-started queries near the surface end at once
 static fit_state fh_state;
 static double fh_x[CLOUD_POINTS_MAX], fh_y[CLOUD_POINTS_MAX], fh_z[CLOUD_POINTS_MAX];
 
@@ -25,6 +26,9 @@ static uint64_t fh_clock(void *ctx) {
     clock_gettime(CLOCK_MONOTONIC, &ts);
     return (uint64_t)ts.tv_sec * 1000000u + (uint64_t)ts.tv_nsec / 1000u;
 }
+
+// Indexes fh_cloud into fh_bins with safe radii, as ridgefit and the board do; 0 or -1.
+static int fh_index(void) { return bins_build_cloud(&fh_bins, &fh_cloud, &fh_bs, fh_safe) == CORE_OK ? 0 : -1; }
 
 // Generates s into the cloud and bins; 0 or -1 (message printed).
 static int fh_load(const synth_spec *s, synth_truth *truth) {
@@ -38,10 +42,7 @@ static int fh_load(const synth_spec *s, synth_truth *truth) {
     for (size_t i = 0; i < n; i++)
         if (cloud_append(&fh_cloud, (float)fh_x[i], (float)fh_y[i], (float)fh_z[i]) != CORE_OK) return -1;
     if (cloud_finalize(&fh_cloud) != CORE_OK) return -1;
-    if (bins_build(&fh_bins, fh_cloud.x, fh_cloud.y, fh_cloud.z, fh_cloud.n, fh_bs.cell_start, fh_bs.cursor,
-                   BINS_CELLS_MAX, 0.0f) != CORE_OK)
-        return -1;
-    return 0;
+    return fh_index();
 }
 
 static void fh_config(fit_config *c, fit_strategy s) {

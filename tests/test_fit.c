@@ -123,8 +123,7 @@ static void shipped_laser_scan(void) {
         CHECK(!"sim/scans/replica_laser_region.xyz readable");
         return;
     }
-    CHECK(bins_build(&fh_bins, fh_cloud.x, fh_cloud.y, fh_cloud.z, fh_cloud.n, fh_bs.cell_start, fh_bs.cursor,
-                     BINS_CELLS_MAX, 0.0f) == CORE_OK);
+    CHECK(fh_index() == 0);
     // The sidecar's numbers (sim/scans/replica_laser_region.xyz.truth.json).
     synth_truth t;
     memset(&t, 0, sizeof t);
@@ -247,8 +246,7 @@ static void no_ridge_pcl_scans(void) {
             CHECK(!"PCL scan readable");
             continue;
         }
-        CHECK(bins_build(&fh_bins, fh_cloud.x, fh_cloud.y, fh_cloud.z, fh_cloud.n, fh_bs.cell_start, fh_bs.cursor,
-                         BINS_CELLS_MAX, 0.0f) == CORE_OK);
+        CHECK(fh_index() == 0);
         fit_config c;
         fh_config(&c, FIT_STRATEGY_AUTO);
         fit_result r;
