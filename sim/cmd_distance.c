@@ -14,6 +14,7 @@
 #include "../core/cloud.h"   // cloud
 #include "../core/dist.h"    // dist_template_to_scan
 #include "cmd.h"             // cmd_distance
+#include "fit_options.h"     // units_scale
 #include "json_out.h"        // cli_fail
 #include "scan_io.h"         // scan_load_cloud
 
@@ -70,9 +71,7 @@ int cmd_distance(int argc, char **argv) {
         } else if (!strcmp(a, "--scan")) {
             spath = val;
         } else if (!strcmp(a, "--units")) {
-            if (!strcmp(val, "mm")) opts.scale = 1.0;
-            else if (!strcmp(val, "m")) opts.scale = 1000.0;
-            else {
+            if (units_scale(val, &opts.scale) != 0) {
                 snprintf(msg, sizeof msg, "--units '%s': want mm or m", val);
                 return fail(json, 2, msg);
             }

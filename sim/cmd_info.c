@@ -8,6 +8,7 @@
 #include <string.h>          // strcmp
 #include "../core/cloud.h"   // cloud
 #include "cmd.h"             // cmd_info
+#include "fit_options.h"     // units_scale
 #include "json_out.h"        // cli_fail, json_out_str
 #include "scan_io.h"         // scan_load_cloud
 
@@ -57,9 +58,7 @@ int cmd_info(int argc, char **argv) {
             }
             i++;
             if (!strcmp(a, "--units")) {
-                if (!strcmp(val, "mm")) opts.scale = 1.0;
-                else if (!strcmp(val, "m")) opts.scale = 1000.0;
-                else {
+                if (units_scale(val, &opts.scale) != 0) {
                     snprintf(msg, sizeof msg, "--units '%s': want mm or m", val);
                     return fail(json, 2, msg);
                 }

@@ -13,6 +13,7 @@
 #include "../core/cloud.h" // cloud
 #include "../core/fit.h"   // fit_measure_params
 #include "cmd.h"           // cmd_sweep
+#include "fit_options.h"   // fit_options_parse
 #include "scan_io.h"       // scan_load_cloud
 
 #define SWEEP_N_MAX 201
@@ -128,14 +129,14 @@ int cmd_sweep(int argc, char **argv) {
     const char *path = NULL, *csv = NULL, *svg = NULL;
     int p1 = -1, p2 = -1, n1 = 0, n2 = 0;
     double r1[2] = {0, 0}, r2[2] = {0, 0};
-    scan_read_opts opts = {.format = SCAN_FMT_AUTO, .scale = 1.0, .decimate = 1};
-    fit_config cfg;
-    fit_config_default(&cfg);
+    fit_options fo;
+    fit_options_default(&fo);
     for (int i = 1; i < argc; i++) {
         const char *a = argv[i], *v = i + 1 < argc ? argv[i + 1] : NULL;
         if (!strcmp(a, "--help") || !strcmp(a, "-h")) {
             printf("usage: ridgefit sweep SCAN --param P [--param2 Q] --range LO:HI:N [--range2 LO:HI:N]\n"
                    "         --csv FILE [--svg FILE] [--units mm|m] [--probe surface|centres|vertical --tip-r R]\n"
+                   "         [the other fit options of ridgefit fit, for the fit swept around]\n"
                    "  P, Q: h, w (absolute, mm), tx, ty, tz (offsets, mm), rx, ry, rz (offsets, degrees)\n");
             return 0;
         }
@@ -150,24 +151,13 @@ int cmd_sweep(int argc, char **argv) {
         else if (!strcmp(a, "--range2")) bad = parse_range(v, &r2[0], &r2[1], &n2), i++;
         else if (!strcmp(a, "--csv")) csv = v, i++;
         else if (!strcmp(a, "--svg")) svg = v, i++;
-        else if (!strcmp(a, "--units")) {
-            if (!strcmp(v, "m")) opts.scale = 1000.0;
-            else bad = strcmp(v, "mm") != 0;
-            i++;
-        } else if (!strcmp(a, "--probe")) {
-            if (!strcmp(v, "surface")) cfg.probe = RIDGE_PROBE_SURFACE;
-            else if (!strcmp(v, "centres")) cfg.probe = RIDGE_PROBE_CENTRES;
-            else if (!strcmp(v, "vertical")) cfg.probe = RIDGE_PROBE_VERTICAL;
-            else bad = 1;
-            i++;
-        } else if (!strcmp(a, "--tip-r")) {
-            char *e;
-            cfg.tip_r = strtof(v, &e);
-            bad = *e || cfg.tip_r < 0;
-            i++;
-        } else if (a[0] == '-') {
-            fprintf(stderr, "ridgefit sweep: unknown option '%s'\n", a);
-            return 2;
+        else if (a[0] == '-') {
+            int rc = fit_options_parse(&fo, a, v); // --units, --probe, --tip-r and the fit's other options
+            if (rc == -2) {
+                fprintf(stderr, "ridgefit sweep: unknown option '%s'\n", a);
+                return 2;
+            }
+            bad = rc != 0, i++;
         } else path = a;
         if (bad) {
             fprintf(stderr, "ridgefit sweep: %s '%s': invalid value\n", a, v);
@@ -179,6 +169,10 @@ int cmd_sweep(int argc, char **argv) {
         return 2;
     }
     if (p2 < 0) n2 = 1;
+    scan_read_opts opts = {.format = SCAN_FMT_AUTO, .scale = fo.scale, .decimate = 1};
+    fit_config cfg;
+    fit_config_default(&cfg);
+    fit_options_to_config(&fo, &cfg);
     scan_read_info info;
     if (scan_load_cloud(path, &opts, &sw_cloud, &info) != 0) {
         fprintf(stderr, "ridgefit sweep: %s\n", info.error);

@@ -1,16 +1,16 @@
 // ridge-sim: the probe-controller simulator. Replays a recorded scan into a running ridge-board over
 // Modbus TCP or RTU, runs one inspection and prints the report (see ../shared/notes/contract.md):
 //   ridge-sim --connect HOST:PORT | --rtu DEVICE[,BAUD] SCAN [--json] [--rate PTS_PER_S]
-//             [--gpio-start PATH[:OFFSET]] [--unit ID] [--timeout-s S] [fit options as ridgefit fit]
-//             [board options: --h-tol LO,HI --w-tol LO,HI --M-max X --H-max X --guard-k K
-//              --h-bounds LO,HI --w-bounds LO,HI]
+//             [--gpio-start PATH[:OFFSET]] [--unit ID] [--timeout-s S]
+//             [fit options as ridgefit fit (sim/fit_options.h), --h-nom/--h-tol/--w-nom/--w-tol included]
+//             [board options: --M-max X --H-max X --guard-k K --h-bounds LO,HI --w-bounds LO,HI]
 // Hidden test options: --fault disconnect-after-batch=N | repeat-batch=N | gap-batch=N.
 // Exit: 0 pass, 1 fail, 2 indeterminate, 3 unreachable, 4 protocol error, 5 board refused or failed,
 // 6 bad options or unreadable scan.
 #include <stdio.h>          // fprintf
 #include <stdlib.h>         // strtod, realloc
 #include <string.h>         // strcmp
-#include "../core/fit.h"    // FIT_BIT, FIT_TX
+#include "fit_options.h"    // fit_options_parse
 #include "json_out.h"       // json_out_error
 #include "ridge_sim.h"      // rsim_session
 #include "scan_io.h"        // scan_read
@@ -48,7 +48,7 @@ static int usage(void) {
             "usage: ridge-sim --connect HOST:PORT | --rtu DEVICE[,BAUD] SCAN [--json] [--rate PTS_PER_S]\n"
             "         [--gpio-start PATH[:OFFSET]] [--unit ID] [--timeout-s S]\n"
             "         [--strategy auto|A|B|C|D] [--units mm|m] [--probe surface|centres|vertical] [--tip-r R]\n"
-            "         [--start X,Y,Z] [--m N] [--evals N] [--time-ms T] [--tol T] [--lock P,P,...]\n"
+            "         [--start X,Y,Z] [--m N] [--evals N] [--time-ms T] [--tol T] [--lock P,P,...] (tx,ty,tz,rx,ry,rz,h,w,a)\n"
             "         [--init-point X,Y,Z --init-dir X,Y,Z --init-normal X,Y,Z --init-h H --init-w W\n"
             "          [--init-a A] [--init-len L]]\n"
             "         [--h-nom H] [--h-tol T|LO,HI] [--w-nom W] [--w-tol T|LO,HI] [--M-max X] [--H-max X]\n"
@@ -71,51 +71,15 @@ static int parse_u(const char *s, uint32_t *v) {
     return 0;
 }
 
-// "A,B" -> two floats; "T" alone -> -T, T (a symmetric tolerance) when sym is set.
-static int parse_pair(const char *s, float *a, float *b, int sym) {
+// "A,B" -> two floats, as written (the board checks them and names a bad one).
+static int parse_pair(const char *s, float *a, float *b) {
     char *end;
     *a = strtof(s, &end);
-    if (end == s)
-        return -1;
-    if (*end == '\0' && sym) {
-        *b = *a;
-        *a = -*a;
-        return 0;
-    }
-    if (*end != ',')
+    if (end == s || *end != ',')
         return -1;
     const char *t = end + 1;
     *b = strtof(t, &end);
     return end == t || *end ? -1 : 0;
-}
-
-static int parse3(const char *s, float v[3]) {
-    char *end;
-    for (int k = 0; k < 3; k++) {
-        v[k] = strtof(s, &end);
-        if (end == s || (k < 2 && *end != ',') || (k == 2 && *end))
-            return -1;
-        s = end + (k < 2);
-    }
-    return 0;
-}
-
-static int parse_locks(const char *s, uint32_t *mask) {
-    static const char *const names[] = {"tx", "ty", "tz", "rx", "ry", "rz", "h", "w"};
-    *mask = 0;
-    while (*s) {
-        size_t len = strcspn(s, ",");
-        int found = 0;
-        for (unsigned i = 0; i < 8; i++)
-            if (strlen(names[i]) == len && strncmp(s, names[i], len) == 0) {
-                *mask |= FIT_BIT(i);
-                found = 1;
-            }
-        if (!found)
-            return -1;
-        s += len + (s[len] == ',');
-    }
-    return 0;
 }
 
 static int parse_fault(const char *s, rsim_faults *f) {
@@ -186,53 +150,18 @@ static int option(rsim_opts *o, rsim_bus *bus, const char *a, const char *v) {
         return 0;
     }
     if (!strcmp(a, "--fault")) return parse_fault(v, &o->faults);
-    if (!strcmp(a, "--units")) {
-        if (!strcmp(v, "mm")) o->scale = 1.0;
-        else if (!strcmp(v, "m")) o->scale = 1000.0;
-        else return -1;
-        return 0;
-    }
-    if (!strcmp(a, "--strategy")) {
-        static const char *const names[] = {"auto", "A", "B", "C", "D"};
-        for (uint16_t i = 0; i < 5; i++)
-            if (!strcmp(v, names[i])) { p->strategy = i; o->set |= RSIM_SET_STRATEGY; return 0; }
-        return -1;
-    }
-    if (!strcmp(a, "--probe")) {
-        static const char *const names[] = {"surface", "centres", "vertical"};
-        for (uint16_t i = 0; i < 3; i++)
-            if (!strcmp(v, names[i])) { p->probe = i; o->set |= RSIM_SET_PROBE; return 0; }
-        return -1;
-    }
+    // The board's judgement options (not fit options): sent as given, the board checks them.
     struct { const char *name; float *dst; uint32_t bit; } fl[] = {
-        {"--tip-r", &p->tip_r, RSIM_SET_TIP_R}, {"--h-nom", &p->h_nom, RSIM_SET_H_NOM},
-        {"--w-nom", &p->w_nom, RSIM_SET_W_NOM}, {"--M-max", &p->M_max, RSIM_SET_M_MAX},
-        {"--H-max", &p->H_max, RSIM_SET_H_MAX}, {"--tol", &p->tol, RSIM_SET_TOL},
-        {"--guard-k", &p->guard_k, RSIM_SET_GUARD_K}, {"--init-h", &p->s_h, 0}, {"--init-w", &p->s_w, 0},
-        {"--init-a", &p->s_a, 0}, {"--init-len", &p->s_len, 0}};
+        {"--M-max", &p->M_max, RSIM_SET_M_MAX}, {"--H-max", &p->H_max, RSIM_SET_H_MAX},
+        {"--guard-k", &p->guard_k, RSIM_SET_GUARD_K}};
     for (unsigned i = 0; i < sizeof fl / sizeof fl[0]; i++) {
         if (strcmp(a, fl[i].name) != 0) continue;
         o->set |= fl[i].bit;
-        if (!fl[i].bit) p->flags |= PARAM_FLAG_START;
         return parse_f(v, fl[i].dst);
     }
-    struct { const char *name; uint32_t *dst; uint32_t bit; } ul[] = {
-        {"--m", &p->m, RSIM_SET_M}, {"--evals", &p->evals_max, RSIM_SET_EVALS}, {"--time-ms", &p->time_ms, RSIM_SET_TIME}};
-    for (unsigned i = 0; i < sizeof ul / sizeof ul[0]; i++) {
-        if (strcmp(a, ul[i].name) != 0) continue;
-        o->set |= ul[i].bit;
-        return parse_u(v, ul[i].dst);
-    }
-    if (!strcmp(a, "--h-tol")) return o->set |= RSIM_SET_H_TOL, parse_pair(v, &p->h_tol_lo, &p->h_tol_hi, 1);
-    if (!strcmp(a, "--w-tol")) return o->set |= RSIM_SET_W_TOL, parse_pair(v, &p->w_tol_lo, &p->w_tol_hi, 1);
-    if (!strcmp(a, "--h-bounds")) return o->set |= RSIM_SET_H_BOUNDS, parse_pair(v, &p->h_lo, &p->h_hi, 0);
-    if (!strcmp(a, "--w-bounds")) return o->set |= RSIM_SET_W_BOUNDS, parse_pair(v, &p->w_lo, &p->w_hi, 0);
-    if (!strcmp(a, "--start")) return o->set |= RSIM_SET_START_POINT, parse3(v, p->start_point);
-    if (!strcmp(a, "--init-point")) return p->flags |= PARAM_FLAG_START, parse3(v, p->axis_point);
-    if (!strcmp(a, "--init-dir")) return p->flags |= PARAM_FLAG_START, parse3(v, p->axis_dir);
-    if (!strcmp(a, "--init-normal")) return p->flags |= PARAM_FLAG_START, parse3(v, p->normal);
-    if (!strcmp(a, "--lock")) return parse_locks(v, &p->locks);
-    return -2;
+    if (!strcmp(a, "--h-bounds")) return o->set |= RSIM_SET_H_BOUNDS, parse_pair(v, &p->h_lo, &p->h_hi);
+    if (!strcmp(a, "--w-bounds")) return o->set |= RSIM_SET_W_BOUNDS, parse_pair(v, &p->w_lo, &p->w_hi);
+    return fit_options_parse(&o->fit, a, v); // the fit options, as for ridgefit fit
 }
 
 static int fail(const rsim_opts *o, int status, const char *msg) {
@@ -248,7 +177,7 @@ int main(int argc, char **argv) {
     static rsim_outcome out;
     static pts scan;
     char msg[640];
-    o.scale = 1.0;
+    fit_options_default(&o.fit);
     o.timeout_s = 60.0;
     bus.unit = 1;
     params_default(&o.p);
@@ -288,7 +217,7 @@ int main(int argc, char **argv) {
         usage();
         return fail(&o, RSIM_USAGE, !have_link ? "no board given (--connect HOST:PORT or --rtu DEVICE)" : "no scan given");
     }
-    scan_read_opts ro = {SCAN_FMT_AUTO, o.scale, 1};
+    scan_read_opts ro = {SCAN_FMT_AUTO, o.fit.scale, 1};
     scan_read_info info;
     if (scan_read(o.scan, &ro, sink, &scan, &info) != 0)
         return fail(&o, RSIM_USAGE, info.error);

@@ -28,7 +28,7 @@ void report_from_result(report *r, const fit_result *res, const char *probe, dou
 int report_pass(const report_tol *t, double value) {
     if (!t->set) return -1;
     double d = value - t->nom;
-    return (d <= t->tol && -d <= t->tol) ? 1 : 0;
+    return (d >= t->lo && d <= t->hi) ? 1 : 0;
 }
 
 static void vec(FILE *f, const char *key, const double v[3]) {
@@ -68,6 +68,13 @@ void report_print_json(FILE *f, const report *r) {
     fprintf(f, "}\n");
 }
 
+// "  h PASS (nominal 2.1000 +- 0.1000)", or "... -0.0500/+0.1000)" for an asymmetric band.
+static void print_tol(FILE *f, const char *name, int pass, const report_tol *t) {
+    fprintf(f, "  %s %s (nominal %.4f ", name, pass ? "PASS" : "FAIL", t->nom);
+    if (t->lo == -t->hi) fprintf(f, "+- %.4f)\n", t->hi);
+    else fprintf(f, "%+.4f/%+.4f)\n", t->lo, t->hi);
+}
+
 void report_print_text(FILE *f, const report *r) {
     fprintf(f, "ridge fit (%s strategy, %s)\n", r->strategy ? r->strategy : "?", r->stop ? r->stop : "?");
     fprintf(f, "  h          %10.4f mm  +- %.4f\n", r->h, r->h_sigma);
@@ -80,8 +87,8 @@ void report_print_text(FILE *f, const report *r) {
     fprintf(f, "  %u evaluations in %.2f ms, %u scan points under the template\n", r->evaluations, r->elapsed_ms,
             r->points_used);
     int ph = report_pass(&r->h_tol, r->h), pw = report_pass(&r->w_tol, r->w);
-    if (ph >= 0) fprintf(f, "  h %s (nominal %.4f +- %.4f)\n", ph ? "PASS" : "FAIL", r->h_tol.nom, r->h_tol.tol);
-    if (pw >= 0) fprintf(f, "  w %s (nominal %.4f +- %.4f)\n", pw ? "PASS" : "FAIL", r->w_tol.nom, r->w_tol.tol);
+    if (ph >= 0) print_tol(f, "h", ph, &r->h_tol);
+    if (pw >= 0) print_tol(f, "w", pw, &r->w_tol);
     if (r->verdict) fprintf(f, "  verdict: %s\n", r->verdict);
     for (uint32_t i = 0; i < r->trace_n; i++)
         fprintf(f, "  trace %3u: t %8.3f ms  M %.5f  cost %.5f  evals %u  run %u stage %u m %u\n", i,

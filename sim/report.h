@@ -13,7 +13,7 @@
 
 typedef struct report_tol {
     int set;             // 0: no tolerance given for this measure
-    double nom, tol;     // pass when |value - nom| <= tol
+    double nom, lo, hi;  // pass when nom + lo <= value <= nom + hi (lo <= 0 <= hi)
 } report_tol;
 
 typedef struct report {

@@ -8,6 +8,7 @@
 #include <stddef.h>          // size_t
 #include <stdint.h>          // uint16_t
 #include "../board/params.h" // app_params
+#include "fit_options.h"     // fit_options
 
 // Exit statuses (contract): 0 pass, 1 fail, 2 indeterminate, >= 3 no inspection.
 enum rsim_exit {
@@ -55,31 +56,20 @@ typedef struct rsim_opts {
     double rate;               // points per second (0: as fast as the link goes)
     const char *gpio_start;    // sim GPIO socket of the board: start by CYCLE_DONE instead of a command
     unsigned gpio_offset;      // CYCLE_DONE line offset on that socket
-    double scale;              // scan units to mm
     double timeout_s;          // for the whole fit
-    // Parameter overrides: a bit per field set on the command line.
+    // Parameter overrides, each sent only when given: the fit options as for `ridgefit fit` (units
+    // included), and the board's own judgement options in p, a RSIM_SET_* bit per field given.
+    fit_options fit;
     app_params p;
-    uint32_t set;              // RSIM_SET_* bits
+    uint32_t set;
     rsim_faults faults;
 } rsim_opts;
 
-#define RSIM_SET_STRATEGY (1u << 0)
-#define RSIM_SET_PROBE (1u << 1)
-#define RSIM_SET_TIP_R (1u << 2)
-#define RSIM_SET_H_NOM (1u << 3)
-#define RSIM_SET_W_NOM (1u << 4)
-#define RSIM_SET_H_TOL (1u << 5)
-#define RSIM_SET_W_TOL (1u << 6)
-#define RSIM_SET_M_MAX (1u << 7)
-#define RSIM_SET_H_MAX (1u << 8)
-#define RSIM_SET_H_BOUNDS (1u << 9)
-#define RSIM_SET_W_BOUNDS (1u << 10)
-#define RSIM_SET_START_POINT (1u << 11)
-#define RSIM_SET_EVALS (1u << 12)
-#define RSIM_SET_TIME (1u << 13)
-#define RSIM_SET_TOL (1u << 14)
-#define RSIM_SET_M (1u << 15)
-#define RSIM_SET_GUARD_K (1u << 16)
+#define RSIM_SET_M_MAX (1u << 0)
+#define RSIM_SET_H_MAX (1u << 1)
+#define RSIM_SET_H_BOUNDS (1u << 2)
+#define RSIM_SET_W_BOUNDS (1u << 3)
+#define RSIM_SET_GUARD_K (1u << 4)
 
 // What one inspection produced, decoded from the result block, plus the session's own figures.
 typedef struct rsim_outcome {

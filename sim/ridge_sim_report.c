@@ -53,11 +53,8 @@ int rsim_report(const rsim_opts *o, const rsim_bus *bus, const rsim_outcome *out
     r->points_used = reg_get_u32(RR(REG_R_POINTS_USED));
     r->elapsed_ms = reg_get_f32(RR(REG_R_ELAPSED_MS));
     const app_params *p = &out->p;
-    // The host report's tolerances are symmetric; give them only when the board's are.
-    if (p->h_tol_lo == -p->h_tol_hi)
-        r->h_tol = (report_tol){1, p->h_nom, p->h_tol_hi};
-    if (p->w_tol_lo == -p->w_tol_hi)
-        r->w_tol = (report_tol){1, p->w_nom, p->w_tol_hi};
+    r->h_tol = (report_tol){1, p->h_nom, p->h_tol_lo, p->h_tol_hi};
+    r->w_tol = (report_tol){1, p->w_nom, p->w_tol_lo, p->w_tol_hi};
     double poll_mean = out->polls_fitting ? out->poll_ms_sum / out->polls_fitting : 0.0;
     if (o->json) {
         report_print_json(stdout, r);

@@ -3,6 +3,7 @@
 // which tells a lost answer from a lost batch), parameters in one write, START by command or by the
 // CYCLE_DONE line, status polling, and the latched result in one read.
 #include <errno.h>              // errno
+#include <math.h>               // ceil
 #include <stdio.h>              // fprintf
 #include <string.h>             // memcpy
 #include <sys/socket.h>         // sendto
@@ -259,25 +260,44 @@ static int upload(rsim_bus *bus, const rsim_opts *o, const float *xyz, uint32_t 
     return 0;
 }
 
+// The fit options given, in the board's parameter form (the same fit as `ridgefit fit` would make).
+static void apply_fit_options(app_params *p, const fit_options *f) {
+    const uint32_t s = f->set;
+    if (s & FIT_OPT_STRATEGY) p->strategy = (uint16_t)f->strategy;
+    if (s & FIT_OPT_PROBE) p->probe = (uint16_t)f->probe;
+    if (s & FIT_OPT_TIP_R) p->tip_r = (float)f->tip_r;
+    if (s & FIT_OPT_START_POINT) {
+        p->flags |= PARAM_FLAG_START_POINT;
+        memcpy(p->start_point, f->start_point, sizeof p->start_point);
+    }
+    if (s & FIT_OPT_M) p->m = f->m;
+    if (s & FIT_OPT_EVALS) p->evals_max = f->evals_max;
+    if (s & FIT_OPT_TIME) p->time_ms = (uint32_t)ceil(f->time_ms); // whole ms; FIT_OPT_TIME_MS_MAX fits
+    if (s & FIT_OPT_TOL) p->tol = f->tol;
+    if (s & FIT_OPT_LOCK) p->locks = f->lock_mask;
+    if (s & FIT_OPT_INIT) {
+        fit_params st;
+        fit_options_start(f, &st);
+        p->flags |= PARAM_FLAG_START;
+        memcpy(p->axis_point, st.axis_point, sizeof p->axis_point);
+        memcpy(p->axis_dir, st.axis_dir, sizeof p->axis_dir);
+        memcpy(p->normal, st.normal, sizeof p->normal);
+        p->s_h = st.h, p->s_w = st.w, p->s_a = st.a, p->s_len = st.len;
+    }
+    if (s & FIT_OPT_H_NOM) p->h_nom = (float)f->h_nom;
+    if (s & FIT_OPT_W_NOM) p->w_nom = (float)f->w_nom;
+    if (s & FIT_OPT_H_TOL) p->h_tol_lo = (float)f->h_tol_lo, p->h_tol_hi = (float)f->h_tol_hi;
+    if (s & FIT_OPT_W_TOL) p->w_tol_lo = (float)f->w_tol_lo, p->w_tol_hi = (float)f->w_tol_hi;
+}
+
 static void apply_overrides(app_params *p, const rsim_opts *o) {
+    apply_fit_options(p, &o->fit);
     const app_params *q = &o->p;
-    uint32_t s = o->set;
-    if (s & RSIM_SET_STRATEGY) p->strategy = q->strategy;
-    if (s & RSIM_SET_PROBE) p->probe = q->probe;
-    if (s & RSIM_SET_TIP_R) p->tip_r = q->tip_r;
-    if (s & RSIM_SET_H_NOM) p->h_nom = q->h_nom;
-    if (s & RSIM_SET_W_NOM) p->w_nom = q->w_nom;
-    if (s & RSIM_SET_H_TOL) { p->h_tol_lo = q->h_tol_lo; p->h_tol_hi = q->h_tol_hi; }
-    if (s & RSIM_SET_W_TOL) { p->w_tol_lo = q->w_tol_lo; p->w_tol_hi = q->w_tol_hi; }
+    const uint32_t s = o->set;
     if (s & RSIM_SET_M_MAX) p->M_max = q->M_max;
     if (s & RSIM_SET_H_MAX) p->H_max = q->H_max;
     if (s & RSIM_SET_H_BOUNDS) { p->flags |= PARAM_FLAG_H_BOUNDS; p->h_lo = q->h_lo; p->h_hi = q->h_hi; }
     if (s & RSIM_SET_W_BOUNDS) { p->flags |= PARAM_FLAG_W_BOUNDS; p->w_lo = q->w_lo; p->w_hi = q->w_hi; }
-    if (s & RSIM_SET_START_POINT) { p->flags |= PARAM_FLAG_START_POINT; memcpy(p->start_point, q->start_point, sizeof p->start_point); }
-    if (s & RSIM_SET_EVALS) p->evals_max = q->evals_max;
-    if (s & RSIM_SET_TIME) p->time_ms = q->time_ms;
-    if (s & RSIM_SET_TOL) p->tol = q->tol;
-    if (s & RSIM_SET_M) p->m = q->m;
     if (s & RSIM_SET_GUARD_K) p->guard_k = q->guard_k;
 }
 
