@@ -31,6 +31,10 @@ double synth_model_height(const synth_model *m, double u, double v);
 int synth_model_inside(const synth_model *m, double u, double v);
 int synth_model_in_crop(const synth_model *m, double u, double v);
 
+// Clips the parameter interval [*lo, *hi] of o + s d to a <= coordinate <= b (one slab of a box).
+// Returns 0 when the interval becomes empty (d == 0: whether o lies in [a, b]).
+int synth_clip_slab(double o, double d, double a, double b, double *lo, double *hi);
+
 void synth_to_world(const synth_model *m, const double p[3], double w[3]);
 void synth_to_part(const synth_model *m, const double w[3], double p[3]);
 void synth_dir_to_world(const synth_model *m, const double p[3], double w[3]);

@@ -148,8 +148,7 @@ void synth_to_part(const synth_model *m, const double w[3], double p[3]) {
     for (int i = 0; i < 3; i++) p[i] = m->R[0][i] * d[0] + m->R[1][i] * d[1] + m->R[2][i] * d[2];
 }
 
-// Clips the parameter interval [*lo, *hi] of o + s d to a <= coordinate <= b. Returns 0 when empty.
-static int clip_slab(double o, double d, double a, double b, double *lo, double *hi) {
+int synth_clip_slab(double o, double d, double a, double b, double *lo, double *hi) {
     if (d == 0.0) return o >= a && o <= b;
     double s1 = (a - o) / d, s2 = (b - o) / d;
     if (s1 > s2) {
@@ -176,10 +175,10 @@ int synth_ray_hit(const synth_model *m, const double ow[3], const double dw[3], 
     synth_to_part(m, ow, o);
     for (int i = 0; i < 3; i++) d[i] = m->R[0][i] * dw[0] + m->R[1][i] * dw[1] + m->R[2][i] * dw[2];
     double lo = s_lo, hi = s_hi, margin = 1e-6 + 1e-9 * (fabs(m->fmax) + fabs(m->fmin));
-    if (!clip_slab(o[2], d[2], m->fmin - margin, m->fmax + margin, &lo, &hi)) return 0;
+    if (!synth_clip_slab(o[2], d[2], m->fmin - margin, m->fmax + margin, &lo, &hi)) return 0;
     double lo2 = lo, hi2 = hi;
-    if (!clip_slab(o[0], d[0], -m->hl, m->hl, &lo2, &hi2)) return 0;
-    if (!clip_slab(o[1], d[1], -m->hw, m->hw, &lo2, &hi2)) return 0;
+    if (!synth_clip_slab(o[0], d[0], -m->hl, m->hl, &lo2, &hi2)) return 0;
+    if (!synth_clip_slab(o[1], d[1], -m->hw, m->hw, &lo2, &hi2)) return 0;
     double horiz = sqrt(d[0] * d[0] + d[1] * d[1]);
     double step = hi2 - lo2;
     if (horiz * step > m->feature) step = m->feature / horiz;

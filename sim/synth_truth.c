@@ -10,19 +10,6 @@ static void copy_name(char *dst, const char *src) {
     snprintf(dst, SYNTH_NAME_MAX, "%s", src);
 }
 
-static int clip(double o, double d, double a, double b, double *lo, double *hi) {
-    if (d == 0.0) return o >= a && o <= b;
-    double s1 = (a - o) / d, s2 = (b - o) / d;
-    if (s1 > s2) {
-        double t = s1;
-        s1 = s2;
-        s2 = t;
-    }
-    if (s1 > *lo) *lo = s1;
-    if (s2 < *hi) *hi = s2;
-    return *lo <= *hi;
-}
-
 int synth_truth_fill(const synth_model *m, synth_truth *t, char *err, size_t err_size) {
     const synth_spec *s = m->spec;
     memset(t, 0, sizeof *t);
@@ -39,12 +26,13 @@ int synth_truth_fill(const synth_model *m, synth_truth *t, char *err, size_t err
 
     double c0u = m->roff[m->main] * m->nu, c0v = m->roff[m->main] * m->nv;
     double lo = -1e300, hi = 1e300;
-    int ok = clip(c0u, m->du, -m->hl, m->hl, &lo, &hi) && clip(c0v, m->dv, -m->hw, m->hw, &lo, &hi);
+    int ok = synth_clip_slab(c0u, m->du, -m->hl, m->hl, &lo, &hi) &&
+             synth_clip_slab(c0v, m->dv, -m->hw, m->hw, &lo, &hi);
     if (ok && s->crop != SYNTH_CROP_NONE) {
         double qa = s->crop_half_along, qc = fabs(s->crop_across) / s->crop_half_across;
         if (qc > 1.0) ok = 0;
         else if (s->crop == SYNTH_CROP_ELLIPSE) qa *= sqrt(1.0 - qc * qc);
-        if (ok) ok = clip(0.0, 1.0, s->crop_along - qa, s->crop_along + qa, &lo, &hi);
+        if (ok) ok = synth_clip_slab(0.0, 1.0, s->crop_along - qa, s->crop_along + qa, &lo, &hi);
     }
     if (!ok) {
         snprintf(err, err_size, "synth: crop: the region holds none of the main ridge's centre line");
