@@ -21,6 +21,7 @@
 #define FIT_COARSE_POINTS 2048u
 #define FIT_SELECT_STEPS 64u  // quickselect partition rounds (expected ~log n; then a final scan)
 #define FIT_NOISE_K 6.0f      // a ridge must stand this many base sigmas out of the noise
+#define FIT_INV_SQRT12 0.28867513f // sigma of a uniform rounding error, in steps
 
 // k-th smallest of a[0..n) (reorders a). Iterative Hoare quickselect with a bounded number of rounds,
 // finished by a selection scan over the remaining range (still exact).
@@ -173,6 +174,7 @@ core_err fit_init_scale(fit_state *st) {
     st->r_max = 2.0f * st->extent;
     st->ls_cap = st->r_max;
     st->noise_sigma = 0.0f;
+    st->z_quant = 0.0f;
     return CORE_OK;
 }
 
@@ -427,7 +429,36 @@ static float quad_at(const float q[6], float u, float v) {
     return q[0] + q[1] * u + q[2] * v + q[3] * u * u + q[4] * u * v + q[5] * v * v;
 }
 
-// Robust sigma (1.4826 MAD) of sub_h over kept points; sub_c must be 1/0 flags (uses prof-free scratch:
+// The z quantum of the heights: CMM software reports z rounded to a step (0.05 mm is common), and then
+// most base residuals are equal and the MAD is 0 (a noise estimate of 0 makes every bump "stand out"
+// and every cap too tight). The step is the smallest clearly nonzero |z difference| between successive
+// subset points (cell order: neighbours) when at least FIT_QUANT_SHARE of all nonzero differences are
+// integer multiples of it (within FIT_QUANT_TOL of the step); 0 when the heights are not quantised
+// (continuous noise has no such common step). Float rounding of the stored coordinates is far below.
+#define FIT_QUANT_SHARE 0.9f
+#define FIT_QUANT_TOL 0.02f
+#define FIT_QUANT_PAIRS_MIN 16u
+static float z_quantum(const fit_state *st) {
+    const bins *b = st->scan;
+    float eps = 1e-6f * st->extent, q = FIT_COST_INFEASIBLE;
+    for (uint32_t j = 1; j < st->sub_n; j++) {
+        float d = fm_absf(b->z[st->sub_idx[j]] - b->z[st->sub_idx[j - 1u]]);
+        if (d > eps) q = fm_minf(q, d);
+    }
+    if (!(q < FIT_COST_INFEASIBLE)) return 0.0f;
+    uint32_t nonzero = 0, multiple = 0;
+    for (uint32_t j = 1; j < st->sub_n; j++) {
+        float d = fm_absf(b->z[st->sub_idx[j]] - b->z[st->sub_idx[j - 1u]]);
+        if (!(d > eps)) continue;
+        nonzero++;
+        float f = d / q, k = (float)(uint32_t)(f + 0.5f);
+        if (fm_absf(f - k) <= FIT_QUANT_TOL) multiple++;
+    }
+    return nonzero >= FIT_QUANT_PAIRS_MIN && (float)multiple >= FIT_QUANT_SHARE * (float)nonzero ? q : 0.0f;
+}
+
+// Robust sigma (1.4826 MAD) of sub_h over kept points, at least the rounding noise of quantised heights
+// (step / sqrt(12), the sigma of a uniform rounding error: fit_state.z_quant); sub_c must be 1/0 flags (uses prof-free scratch:
 // sub_c's kept entries are replaced by |h - median| temporarily, then restored to 1).
 static float robust_sigma(fit_state *st, float *median_out) {
     uint32_t n = 0;
@@ -447,7 +478,7 @@ static float robust_sigma(fit_state *st, float *median_out) {
     for (uint32_t j = 0; j < k; j++) tmp[j] = fm_absf(tmp[j] - med);
     float mad = select_kth(tmp, k, k / 2u);
     *median_out = med;
-    return 1.4826f * mad;
+    return fm_maxf(1.4826f * mad, st->z_quant * FIT_INV_SQRT12);
 }
 
 // Percentile q in [0, 1] of the along coordinate of subset points within the band |c - c0| < half.
@@ -616,6 +647,7 @@ static core_err base_plane_lmeds(fit_state *st) {
 }
 
 core_err fit_init_auto(fit_state *st) {
+    st->z_quant = z_quantum(st);
     // 1. Robust base plane.
     core_err pe = base_plane_lmeds(st);
     if (pe != CORE_OK) return pe;

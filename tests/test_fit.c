@@ -383,6 +383,34 @@ static void uncertainty_grows_with_noise(void) {
     CHECK(sig[1] > sig[0]);
 }
 
+// CMM heights rounded to 0.05 mm steps: with noise 0.01 mm nearly every base height rounds to the same
+// step, the MAD is 0, and the noise estimate must still be the rounding noise (step / sqrt(12) = 0.0144,
+// with the noise itself 0.0176); without the rounding, the noise itself (0.01). Either way the fit holds.
+static void noise_estimate_quantised(void) {
+    for (int quant = 1; quant >= 0; quant--) {
+        synth_spec s;
+        CHECK(synth_case("replica_cmm_region", 1, &s) == 0);
+        s.quant_z = quant ? 0.05 : 0.0;
+        synth_truth t;
+        CHECK(fh_load(&s, &t) == 0);
+        fit_config c;
+        fh_config(&c, FIT_STRATEGY_AUTO);
+        probe_of(&s, &c);
+        fit_result r;
+        int st = fh_run(&c, &r, 64);
+        fh_err e = fh_compare(&r, &t);
+        printf("  quant %.2f mm, noise %.3f mm: noise_sigma %.4f mm, h_sigma %.4f, dh %+.4f dw %+.4f\n", s.quant_z,
+               s.noise_sigma, r.noise_sigma, r.h_sigma, e.dh, e.dw);
+        CHECK(st == CORE_OK);
+        CHECK(within_t(&e, &t, tol_of("replica_cmm")));
+        if (quant) {
+            CHECK(r.noise_sigma >= 0.05 / sqrt(12.0) * 0.95 && r.noise_sigma <= 0.025);
+        } else {
+            CHECK(r.noise_sigma >= 0.007 && r.noise_sigma <= 0.013);
+        }
+    }
+}
+
 // Random starts: AUTO from random start points must always succeed; A-C from randomly perturbed
 // naive starts are measured and reported only (the paper's strategies get trapped).
 static void random_starts(void) {
@@ -457,6 +485,7 @@ int main(void) {
     RUN(locked_parameters_stay);
     RUN(suspend_move_resume);
     RUN(uncertainty_grows_with_noise);
+    RUN(noise_estimate_quantised);
     RUN(random_starts);
     RUN(bad_arguments);
     CHECK_EXIT();
