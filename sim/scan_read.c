@@ -13,31 +13,29 @@
 #include <unistd.h>      // close
 #include "scan_reader.h" // scan_ctx, scan_src
 
-static int fail_v(scan_ctx *c, const char *where, const char *fmt, va_list ap) __attribute__((format(printf, 3, 0)));
-static int fail_v(scan_ctx *c, const char *where, const char *fmt, va_list ap) {
-    char cause[384];
-    if (c->info->error[0]) return -1;
+// The first error wins: "NAME: UNIT POS: cause", or "NAME: cause" when unit is NULL.
+static void fail_v(scan_ctx *c, const char *unit, uint64_t pos, const char *fmt, va_list ap)
+    __attribute__((format(printf, 4, 0)));
+static void fail_v(scan_ctx *c, const char *unit, uint64_t pos, const char *fmt, va_list ap) {
+    char cause[384], where[48] = "";
+    if (c->info->error[0]) return;
     vsnprintf(cause, sizeof cause, fmt, ap);
-    snprintf(c->info->error, sizeof c->info->error, "%s: %s%s%s", c->src->name, where, where[0] ? ": " : "", cause);
-    return -1;
+    if (unit) snprintf(where, sizeof where, "%s %llu: ", unit, (unsigned long long)pos);
+    snprintf(c->info->error, sizeof c->info->error, "%s: %s%s", c->src->name, where, cause);
 }
 
 int scan_fail_line(scan_ctx *c, uint64_t line, const char *fmt, ...) {
-    char where[48];
     va_list ap;
-    snprintf(where, sizeof where, "line %llu", (unsigned long long)line);
     va_start(ap, fmt);
-    fail_v(c, where, fmt, ap);
+    fail_v(c, "line", line, fmt, ap);
     va_end(ap);
     return -1;
 }
 
 int scan_fail_byte(scan_ctx *c, uint64_t byte, const char *fmt, ...) {
-    char where[48];
     va_list ap;
-    snprintf(where, sizeof where, "byte %llu", (unsigned long long)byte);
     va_start(ap, fmt);
-    fail_v(c, where, fmt, ap);
+    fail_v(c, "byte", byte, fmt, ap);
     va_end(ap);
     return -1;
 }
@@ -45,7 +43,7 @@ int scan_fail_byte(scan_ctx *c, uint64_t byte, const char *fmt, ...) {
 int scan_fail(scan_ctx *c, const char *fmt, ...) {
     va_list ap;
     va_start(ap, fmt);
-    fail_v(c, "", fmt, ap);
+    fail_v(c, NULL, 0, fmt, ap);
     va_end(ap);
     return -1;
 }
