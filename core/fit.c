@@ -356,6 +356,35 @@ core_err fit_get_result(const fit_state *st, fit_result *out) {
     return CORE_OK;
 }
 
+core_err fit_get_progress(const fit_state *st, fit_progress_info *out) {
+    if (!st || !out) return CORE_ERR_ARG;
+    if (st->phase == FIT_PHASE_IDLE) return CORE_ERR_STATE;
+    out->stage = st->stage;
+    out->stages_n = st->stages_n;
+    out->run = st->run;
+    out->runs_n = st->runs_n;
+    out->evaluations = st->evals;
+    out->suspended = st->suspended;
+    bool finished = st->phase == FIT_PHASE_DONE || st->phase == FIT_PHASE_NO_RIDGE;
+    out->running = !finished;
+    out->stop = finished ? st->result.stop : FIT_STOP_NONE;
+    if (finished) {
+        out->permille = 1000u;
+        out->M = st->result.M;
+        return CORE_OK;
+    }
+    const fit_minimiser *mn = &st->mn;
+    uint32_t need = 0, done = 0;
+    for (uint32_t p = 0; p < FIT_PARAM_COUNT; p++)
+        if (mn->free_mask & FIT_BIT(p)) need += mn->need[p], done += mn->halved[p];
+    float in_stage = need ? (float)done / (float)need : 0.0f;
+    float f = st->stages_n ? ((float)st->stage + in_stage) / (float)st->stages_n : 0.0f;
+    uint32_t pm = (uint32_t)(f * 1000.0f);
+    out->permille = (uint16_t)(pm > 999u ? 999u : pm);
+    out->M = mn->cost_valid && mn->M < FIT_COST_INFEASIBLE ? mn->M : 0.0f;
+    return CORE_OK;
+}
+
 uint32_t fit_get_candidates(const fit_state *st, fit_candidate *out, uint32_t max) {
     if (!st || !out) return 0;
     uint32_t n = st->cand_n < max ? st->cand_n : max;

@@ -239,6 +239,30 @@ core_err fit_get_params(const fit_state *st, fit_params *out);
 //                            hold the diagnostics: noise_sigma, spacing, evaluations, elapsed_us)
 core_err fit_get_result(const fit_state *st, fit_result *out);
 
+// Where a fit stands, for a display or a progress register (read-only; any time after fit_begin).
+typedef struct fit_progress_info {
+    uint32_t stage;       // index in the strategy's stage table (fit_strategy_stages)
+    uint32_t stages_n;    // stages in that table
+    uint32_t run;         // multi-start run, from 0 (AUTO starts another only when a run failed)
+    uint32_t runs_n;      // runs prepared (most fits use only the first)
+    uint32_t evaluations; // objective evaluations so far (the fit's evals_max counts these)
+    uint16_t permille;    // 0..999 while running: (stage + fraction of the stage) / stages_n of the current
+                          // run, the fraction being the share of the free steps' halvings to their
+                          // tolerances done (never decreases within a stage); a further AUTO run starts
+                          // again from its first stage, so it may step back then. 1000 once finished.
+    float M;              // plain M of the current best parameters (the stage's template points; the
+                          // reported M once finished); 0 before the first evaluation
+    bool running;         // fit_step has more to do (suspended or not)
+    bool suspended;       // fit_suspend without fit_resume yet
+    fit_stop stop;        // FIT_STOP_NONE while running, else the outcome (FIT_STOP_NO_RIDGE included)
+} fit_progress_info;
+
+// Fills *out from the state.
+// @retval CORE_OK
+// @retval CORE_ERR_ARG    NULL
+// @retval CORE_ERR_STATE  fit_begin did not succeed (no fit to report on)
+core_err fit_get_progress(const fit_state *st, fit_progress_info *out);
+
 // The initialisation's candidates (AUTO), best first; returns how many (0 before or for other strategies).
 uint32_t fit_get_candidates(const fit_state *st, fit_candidate *out, uint32_t max);
 

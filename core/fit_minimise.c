@@ -6,6 +6,9 @@
 #include "fit_internal.h" // fit_state, fit_min_iterate
 #include "fmath.h"        // fm_clampf, fm_minf
 
+// Halvings counted for the progress estimate (a step 2^64 times its tolerance is never reached).
+#define FIT_HALVINGS_MAX 64u
+
 static uint32_t next_free(uint32_t mask, uint32_t k) {
     for (uint32_t i = 1; i <= FIT_PARAM_COUNT; i++) {
         uint32_t j = (k + i) % FIT_PARAM_COUNT;
@@ -24,6 +27,10 @@ void fit_min_start(fit_state *st, uint32_t free_mask, float step_scale, float to
         mn->lo[p] = st->lo[p];
         mn->hi[p] = st->hi[p];
         if (!(mn->step[p] > mn->tol[p])) mn->step[p] = 2.0f * mn->tol[p];
+        uint8_t need = 0;
+        for (float sz = mn->step[p]; sz >= mn->tol[p] && need < FIT_HALVINGS_MAX; sz *= 0.5f) need++;
+        mn->need[p] = need;
+        mn->halved[p] = 0;
     }
     mn->k = next_free(mn->free_mask, FIT_PARAM_COUNT - 1u);
     mn->dir = 1;
@@ -44,6 +51,7 @@ static void fail_move(fit_minimiser *mn) {
         return;
     }
     mn->step[mn->k] *= 0.5f;
+    if (mn->halved[mn->k] < mn->need[mn->k]) mn->halved[mn->k]++;
     mn->k = next_free(mn->free_mask, mn->k);
     mn->dir = 1;
     mn->succeeded = false;

@@ -35,6 +35,8 @@ typedef struct fit_minimiser {
     float cost;                 // objective at v
     float M;                    // plain M at v
     bool cost_valid;
+    uint8_t need[FIT_PARAMS_MAX];   // halvings from the start step to below the tolerance (progress)
+    uint8_t halved[FIT_PARAMS_MAX]; // halvings done so far, at most need (progress: never decreases)
 } fit_minimiser;
 
 // Evidence that the footprint holds a ridge (fit_result.c's no-ridge decision).

@@ -365,6 +365,50 @@ static void suspend_move_resume(void) {
     CHECK(within(&e, &t));
 }
 
+// fit_get_progress while a fit runs in slices: stage inside the table, evaluations counting up, the
+// permille estimate never stepping back within the first run and passing through the middle of the
+// range, and the finished state agreeing with the result.
+static void progress_reported(void) {
+    synth_spec s;
+    synth_case("bspline", 1, &s);
+    synth_truth t;
+    CHECK(fh_load(&s, &t) == 0);
+    fit_config c;
+    fit_config_default(&c);
+    c.m = TEMPLATE_POINTS_MAX + 1;
+    fit_progress_info pi;
+    CHECK(fit_begin(&fh_state, &c, &fh_bins) == CORE_ERR_ARG);
+    CHECK(fit_get_progress(&fh_state, &pi) == CORE_ERR_STATE); // a failed begin leaves nothing to report
+    CHECK(fit_get_progress(NULL, &pi) == CORE_ERR_ARG);
+    fh_config(&c, FIT_STRATEGY_AUTO);
+    CHECK(fit_begin(&fh_state, &c, &fh_bins) == CORE_OK);
+    CHECK(fit_get_progress(&fh_state, &pi) == CORE_OK);
+    CHECK(pi.permille == 0 && pi.evaluations == 0 && pi.running && pi.stop == FIT_STOP_NONE);
+    uint32_t stages_n;
+    fit_strategy_stages(FIT_STRATEGY_AUTO, &stages_n);
+    CHECK(pi.stages_n == stages_n);
+    int st, back = 0, mid = 0, slices = 0;
+    uint32_t last_pm = 0, last_ev = 0;
+    while ((st = fit_step(&fh_state, 8)) == FIT_RUNNING) {
+        CHECK(fit_get_progress(&fh_state, &pi) == CORE_OK);
+        if (pi.run == 0 && pi.permille < last_pm) back++;
+        if (pi.permille >= 400 && pi.permille <= 600) mid++;
+        CHECK(pi.stage < pi.stages_n && pi.evaluations >= last_ev && pi.permille <= 999 && pi.running);
+        CHECK(pi.M > 0.0f);
+        last_pm = pi.permille, last_ev = pi.evaluations;
+        slices++;
+    }
+    CHECK(st == CORE_OK);
+    fit_result r;
+    CHECK(fit_get_result(&fh_state, &r) == CORE_OK);
+    CHECK(fit_get_progress(&fh_state, &pi) == CORE_OK);
+    printf("  progress over %d slices: stepped back %d times, %d readings in 400-600 permille; at the end %u permille, %u evaluations\n",
+           slices, back, mid, pi.permille, pi.evaluations);
+    CHECK(back == 0);
+    CHECK(mid > 0);
+    CHECK(pi.permille == 1000 && !pi.running && pi.stop == r.stop && pi.evaluations == r.evaluations && pi.M == r.M);
+}
+
 static void uncertainty_grows_with_noise(void) {
     double sig[2];
     for (int i = 0; i < 2; i++) {
@@ -484,6 +528,7 @@ int main(void) {
     RUN(budgets_and_stage_timeouts);
     RUN(locked_parameters_stay);
     RUN(suspend_move_resume);
+    RUN(progress_reported);
     RUN(uncertainty_grows_with_noise);
     RUN(noise_estimate_quantised);
     RUN(random_starts);
