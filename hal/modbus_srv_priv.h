@@ -2,8 +2,13 @@
 #ifndef HAL_MODBUS_SRV_PRIV_H
 #define HAL_MODBUS_SRV_PRIV_H
 
+#include <stdbool.h>    // bool
 #include <stdint.h>     // uint8_t
 #include "modbus_srv.h" // modbus_srv
+
+// Empties s for a transport: no sockets, every client slot free, the handler copied, TCP clients
+// dropped after 60 s of silence (idle_ms; RTU has no clients to drop and ignores it).
+void modbus_srv_init(modbus_srv *s, const modbus_srv_handler *h, bool rtu);
 
 // Pre-parses the frame q[0..len) just received on s->mb, calls the handler and sends the answer.
 // @retval 1   answered (data or exception)

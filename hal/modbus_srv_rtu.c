@@ -2,9 +2,8 @@
 // (modbus_receive returns 0 for other units), the line's descriptor served like a TCP client in slot 0.
 #include <errno.h>            // errno
 #include <stdio.h>            // snprintf
-#include <string.h>           // memset
 #include <modbus.h>           // modbus_new_rtu, modbus_connect
-#include "modbus_srv_priv.h"  // MODBUS_SRV_BYTE_TIMEOUT_US
+#include "modbus_srv_priv.h"  // modbus_srv_init, MODBUS_SRV_BYTE_TIMEOUT_US
 
 int modbus_srv_open_rtu(modbus_srv *s, const char *device, uint32_t baud, uint8_t unit,
                         const modbus_srv_handler *h, char *err, size_t err_size) {
@@ -12,12 +11,7 @@ int modbus_srv_open_rtu(modbus_srv *s, const char *device, uint32_t baud, uint8_
         snprintf(err, err_size, "modbus rtu: bad argument (unit must be 1..247, baud 1..4000000)");
         return -EINVAL;
     }
-    memset(s, 0, sizeof *s);
-    s->rtu = true;
-    s->listen_fd = -1;
-    for (unsigned i = 0; i < MODBUS_SRV_CLIENTS_MAX; i++)
-        s->client_fd[i] = -1;
-    s->handler = *h;
+    modbus_srv_init(s, h, true);
     s->unit = unit;
     modbus_t *mb = modbus_new_rtu(device, (int)baud, 'N', 8, 1);
     if (!mb) {

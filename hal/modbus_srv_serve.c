@@ -9,7 +9,17 @@
 #include <unistd.h>           // close
 #include <modbus.h>           // modbus_receive, modbus_reply, modbus_reply_exception
 #include "log.h"              // log_debug
-#include "modbus_srv_priv.h"  // modbus_srv_answer
+#include "modbus_srv_priv.h"  // modbus_srv_answer, modbus_srv_init
+
+void modbus_srv_init(modbus_srv *s, const modbus_srv_handler *h, bool rtu) {
+    memset(s, 0, sizeof *s);
+    s->rtu = rtu;
+    s->listen_fd = -1;
+    for (unsigned i = 0; i < MODBUS_SRV_CLIENTS_MAX; i++)
+        s->client_fd[i] = -1;
+    s->handler = *h;
+    s->idle_ms = 60000u;
+}
 
 static uint16_t be16(const uint8_t *p) { return (uint16_t)((p[0] << 8) | p[1]); }
 

@@ -10,17 +10,7 @@
 #include <sys/socket.h>       // socket, bind, listen, getsockname
 #include <unistd.h>           // close
 #include <modbus.h>           // modbus_new_tcp, modbus_set_byte_timeout
-#include "modbus_srv_priv.h"  // MODBUS_SRV_BYTE_TIMEOUT_US
-
-static void srv_init(modbus_srv *s, const modbus_srv_handler *h, bool rtu) {
-    memset(s, 0, sizeof *s);
-    s->rtu = rtu;
-    s->listen_fd = -1;
-    for (unsigned i = 0; i < MODBUS_SRV_CLIENTS_MAX; i++)
-        s->client_fd[i] = -1;
-    s->handler = *h;
-    s->idle_ms = 60000u;
-}
+#include "modbus_srv_priv.h"  // modbus_srv_init, MODBUS_SRV_BYTE_TIMEOUT_US
 
 static int fail_errno(int fd, const char *what, const char *host, uint16_t port, char *err, size_t n) {
     int e = errno;
@@ -36,7 +26,7 @@ int modbus_srv_open_tcp(modbus_srv *s, const char *host, uint16_t port, const mo
         snprintf(err, err_size, "modbus tcp: missing argument");
         return -EINVAL;
     }
-    srv_init(s, h, false);
+    modbus_srv_init(s, h, false);
     struct sockaddr_in addr;
     memset(&addr, 0, sizeof addr);
     addr.sin_family = AF_INET;
