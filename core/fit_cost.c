@@ -163,6 +163,16 @@ static float profile_distance(const fit_state *st, float y, float z, float cap) 
     return fm_sqrtf(best2);
 }
 
+// geom_apply_inverse_point, the same operations inlined: the footprint loops run it for every point of
+// every evaluation.
+static inline void to_local(const pose *p, const float q[3], float out[3]) {
+    const float *R = p->R;
+    float d0 = q[0] - p->t[0], d1 = q[1] - p->t[1], d2 = q[2] - p->t[2];
+    out[0] = R[0] * d0 + R[3] * d1 + R[6] * d2;
+    out[1] = R[1] * d0 + R[4] * d1 + R[7] * d2;
+    out[2] = R[2] * d0 + R[5] * d1 + R[8] * d2;
+}
+
 // Collects the subset points near the template at pose ps (within a margin of its footprint) into
 // st->fp_idx, decimated by a stride when more than FIT_FOOTPRINT_MAX lie there, and remembers the pose.
 static void footprint_gather(fit_state *st, const pose *ps, const float v[FIT_PARAMS_MAX]) {
@@ -179,7 +189,7 @@ static void footprint_gather(fit_state *st, const pose *ps, const float v[FIT_PA
         for (uint32_t j = 0; j < st->sub_n; j++) {
             uint32_t i = st->sub_idx[j];
             float q[3] = {b->x[i], b->y[i], b->z[i]}, l[3];
-            geom_apply_inverse_point(ps, q, l);
+            to_local(ps, q, l);
             if (fm_absf(l[0]) > half_len || fm_absf(l[1]) > half_a) continue;
             if (pass == 1u && seen++ % stride == 0u && n < FIT_FOOTPRINT_MAX) st->fp_idx[n++] = i;
             if (pass == 0u) count++;
@@ -230,7 +240,7 @@ static float footprint_term(fit_state *st, const pose *ps, const float v[FIT_PAR
     for (uint32_t j = 0; j < st->fp_n; j += stride) {
         uint32_t i = st->fp_idx[j];
         float q[3] = {b->x[i], b->y[i], b->z[i]}, l[3];
-        geom_apply_inverse_point(ps, q, l);
+        to_local(ps, q, l);
         if (fm_absf(l[0]) > half_len) continue;
         // Trajectory offset at l[0]: the quadratic through the ends' offsets and the origin.
         float w1 = l[0] * (l[0] - half_len) / L2, w3 = l[0] * (l[0] + half_len) / L2;
@@ -307,7 +317,7 @@ core_err fit_footprint_evidence(fit_state *st, const float v[FIT_PARAMS_MAX], fi
     for (uint32_t j = 0; j < st->fp_n; j++) {
         uint32_t i = st->fp_idx[j];
         float q[3] = {b->x[i], b->y[i], b->z[i]}, l[3];
-        geom_apply_inverse_point(&ps, q, l);
+        to_local(&ps, q, l);
         if (fm_absf(l[0]) > half_len) continue;
         float w1 = l[0] * (l[0] - half_len) / L2, w3 = l[0] * (l[0] + half_len) / L2;
         float yc = w1 * v[FIT_C1Y] + w3 * v[FIT_C3Y], zc = w1 * v[FIT_C1Z] + w3 * v[FIT_C3Z];
