@@ -15,7 +15,7 @@
 #include "../core/dist.h"    // dist_template_to_scan
 #include "cmd.h"             // cmd_distance
 #include "fit_options.h"     // units_scale
-#include "json_out.h"        // cli_fail
+#include "json_out.h"        // cli_fail, cli_wants_json
 #include "scan_io.h"         // scan_load_cloud
 
 #define DISTANCE_REPEAT_MAX 1000000ull
@@ -45,9 +45,7 @@ int cmd_distance(int argc, char **argv) {
     const char *tpath = NULL, *spath = NULL;
     unsigned long long repeat = 1;
     char msg[1200];
-    int json = 0;
-    for (int i = 1; i < argc; i++)
-        if (!strcmp(argv[i], "--json")) json = 1;
+    int json = cli_wants_json(argc, argv);
     for (int i = 1; i < argc; i++) {
         const char *a = argv[i];
         const char *val = i + 1 < argc ? argv[i + 1] : NULL;

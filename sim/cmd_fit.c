@@ -10,7 +10,7 @@
 #include "../core/fit.h"   // fit_begin, fit_step
 #include "cmd.h"           // cmd_fit
 #include "fit_options.h"   // fit_options_parse
-#include "json_out.h"      // cli_fail
+#include "json_out.h"      // cli_fail, cli_wants_json
 #include "report.h"        // report_print_json
 #include "scan_io.h"       // scan_load_cloud
 
@@ -41,12 +41,10 @@ static void usage(FILE *f) {
 
 int cmd_fit(int argc, char **argv) {
     const char *path = NULL;
-    int json = 0, trace = 0;
+    int json = cli_wants_json(argc, argv), trace = 0;
     char msg[700];
     fit_options fo;
     fit_options_default(&fo);
-    for (int i = 1; i < argc; i++)
-        if (!strcmp(argv[i], "--json")) json = 1;
     for (int i = 1; i < argc; i++) {
         const char *a = argv[i], *val = i + 1 < argc ? argv[i + 1] : NULL;
         if (!strcmp(a, "--json")) continue;

@@ -9,7 +9,7 @@
 #include "../core/cloud.h"   // cloud
 #include "cmd.h"             // cmd_info
 #include "fit_options.h"     // units_scale
-#include "json_out.h"        // cli_fail, json_out_str
+#include "json_out.h"        // cli_fail, cli_wants_json, json_out_str
 #include "scan_io.h"         // scan_load_cloud
 
 static cloud info_cloud; // about 770 KB: static, as the core's store is meant to be
@@ -40,9 +40,7 @@ int cmd_info(int argc, char **argv) {
     scan_read_info info;
     const char *path = NULL, *units = "mm";
     char msg[600];
-    int json = 0;
-    for (int i = 1; i < argc; i++)
-        if (!strcmp(argv[i], "--json")) json = 1;
+    int json = cli_wants_json(argc, argv);
     for (int i = 1; i < argc; i++) {
         const char *a = argv[i];
         const char *val = i + 1 < argc ? argv[i + 1] : NULL;

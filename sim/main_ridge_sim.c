@@ -11,7 +11,7 @@
 #include <stdlib.h>         // strtod, realloc
 #include <string.h>         // strcmp
 #include "fit_options.h"    // fit_options_parse
-#include "json_out.h"       // json_out_error
+#include "json_out.h"       // json_out_error, cli_wants_json
 #include "ridge_sim.h"      // rsim_session
 #include "scan_io.h"        // scan_read
 
@@ -182,9 +182,7 @@ int main(int argc, char **argv) {
     bus.unit = 1;
     params_default(&o.p);
     bool have_link = false;
-    for (int i = 1; i < argc; i++)
-        if (!strcmp(argv[i], "--json"))
-            o.json = true;
+    o.json = cli_wants_json(argc, argv);
     for (int i = 1; i < argc; i++) {
         const char *a = argv[i];
         if (!strcmp(a, "--json"))
