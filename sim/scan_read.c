@@ -13,38 +13,15 @@
 #include <unistd.h>      // close
 #include "scan_reader.h" // scan_ctx, scan_src
 
-// The first error wins: "NAME: UNIT POS: cause", or "NAME: cause" when unit is NULL.
-static void fail_v(scan_ctx *c, const char *unit, uint64_t pos, const char *fmt, va_list ap)
-    __attribute__((format(printf, 4, 0)));
-static void fail_v(scan_ctx *c, const char *unit, uint64_t pos, const char *fmt, va_list ap) {
+int scan_fail_at(scan_ctx *c, const char *unit, uint64_t pos, const char *fmt, ...) {
     char cause[384], where[48] = "";
-    if (c->info->error[0]) return;
+    if (c->info->error[0]) return -1; // the first error wins
+    va_list ap;
+    va_start(ap, fmt);
     vsnprintf(cause, sizeof cause, fmt, ap);
+    va_end(ap);
     if (unit) snprintf(where, sizeof where, "%s %llu: ", unit, (unsigned long long)pos);
     snprintf(c->info->error, sizeof c->info->error, "%s: %s%s", c->src->name, where, cause);
-}
-
-int scan_fail_line(scan_ctx *c, uint64_t line, const char *fmt, ...) {
-    va_list ap;
-    va_start(ap, fmt);
-    fail_v(c, "line", line, fmt, ap);
-    va_end(ap);
-    return -1;
-}
-
-int scan_fail_byte(scan_ctx *c, uint64_t byte, const char *fmt, ...) {
-    va_list ap;
-    va_start(ap, fmt);
-    fail_v(c, "byte", byte, fmt, ap);
-    va_end(ap);
-    return -1;
-}
-
-int scan_fail(scan_ctx *c, const char *fmt, ...) {
-    va_list ap;
-    va_start(ap, fmt);
-    fail_v(c, NULL, 0, fmt, ap);
-    va_end(ap);
     return -1;
 }
 

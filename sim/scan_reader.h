@@ -55,10 +55,13 @@ bool scan_src_at_end(scan_src *s);
 // @retval -1 error, message set in c->info: line over SCAN_LINE_MAX, NUL byte, read error
 int scan_src_line(scan_ctx *c, size_t *len);
 
-// Set the first error only (later calls keep it) and return -1.
-int scan_fail_line(scan_ctx *c, uint64_t line, const char *fmt, ...) __attribute__((format(printf, 3, 4)));
-int scan_fail_byte(scan_ctx *c, uint64_t byte, const char *fmt, ...) __attribute__((format(printf, 3, 4)));
-int scan_fail(scan_ctx *c, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
+// Set the first error only (later calls keep it) and return -1: "NAME: UNIT POS: cause", or
+// "NAME: cause" when unit is NULL. The three spellings below are the ones the readers use.
+int scan_fail_at(scan_ctx *c, const char *unit, uint64_t pos, const char *fmt, ...)
+    __attribute__((format(printf, 4, 5)));
+#define scan_fail_line(c, line, ...) scan_fail_at((c), "line", (line), __VA_ARGS__)
+#define scan_fail_byte(c, byte, ...) scan_fail_at((c), "byte", (byte), __VA_ARGS__)
+#define scan_fail(c, ...) scan_fail_at((c), NULL, 0, __VA_ARGS__)
 
 // Delivers one finite point (scale and decimation applied). Returns 0, or -1 when the sink refused
 // it ("FILE: point N: sink message", N counted over delivered points) or a scaled coordinate overflows.
