@@ -23,7 +23,7 @@
 // direction within the base plane, locking FIT_H keeps h. The paper's 8 parameters are
 // FIT_MASK_POSE | FIT_MASK_HW; a, len and the bend stay fixed unless a stage frees them.
 //
-// Memory: the caller declares one fit_state (static; sizeof(fit_state) is about 330 KB (host x86-64) at the default
+// Memory: the caller declares one fit_state (static; sizeof(fit_state) is about 350 KB (host x86-64) at the default
 // capacities, dominated by two ridge_template buffers and the transformed points). No allocation.
 // Time: fit_begin costs O(n) plus, for AUTO, a bounded initialisation (angle scan over at most
 // FIT_SUBSET_MAX points); each fit_step(n) costs at most n evaluations, each O(m_stage + subset)
