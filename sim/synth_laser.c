@@ -116,13 +116,8 @@ int synth_scan_laser(const synth_model *m, double *x, double *y, double *z, uint
                 continue;
             }
             double off = s->noise_sigma * synth_rng_gauss(&rng);
-            uint8_t fl = 0;
-            if (synth_rng_uniform(&rng) < s->outlier_frac) {
-                double mag = 0.5 + 3.5 * synth_rng_uniform(&rng);
-                off += synth_rng_uniform(&rng) < 0.5 ? -mag : mag;
-                fl = SYNTH_FLAG_OUTLIER;
-                truth->outliers++;
-            }
+            uint8_t fl;
+            off += synth_outlier_offset(&rng, s->outlier_frac, 0.5, 3.5, &fl, &truth->outliers);
             if (*n >= cap) {
                 snprintf(err, err_size, "synth: capacity: more than %zu points", cap);
                 return -1;

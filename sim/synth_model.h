@@ -60,6 +60,12 @@ void synth_grid_bounds(const synth_model *m, long *i0, long *i1, long *j0, long 
 // The laser scanner's turntable axis foot (x, y) and the nominal top height.
 void synth_laser_axis(const synth_model *m, double *ax, double *ay, double *ztop);
 
+// With probability frac an outlier: returns an offset of magnitude mag_lo + mag_span u (u uniform in
+// [0, 1)) and a random sign, sets *flag to SYNTH_FLAG_OUTLIER and counts it in *outliers; otherwise
+// returns 0 with *flag 0. Draws 1 or 3 uniforms from r, in that order.
+double synth_outlier_offset(synth_rng *r, double frac, double mag_lo, double mag_span, uint8_t *flag,
+                            size_t *outliers);
+
 int synth_truth_fill(const synth_model *m, synth_truth *t, char *err, size_t err_size);
 
 #endif

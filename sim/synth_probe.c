@@ -146,14 +146,8 @@ int synth_scan_grid(const synth_model *m, double *x, double *y, double *z, uint8
                 }
             }
             pz += s->noise_sigma * synth_rng_gauss(&rng);
-            uint8_t fl = 0;
-            if (synth_rng_uniform(&rng) < s->outlier_frac) {
-                // a false trigger or a chip under the tip: off by 0.3-3 mm either way
-                double mag = 0.3 + 2.7 * synth_rng_uniform(&rng);
-                pz += synth_rng_uniform(&rng) < 0.5 ? -mag : mag;
-                fl = SYNTH_FLAG_OUTLIER;
-                truth->outliers++;
-            }
+            uint8_t fl; // outliers: a false trigger or a chip under the tip, off by 0.3-3 mm either way
+            pz += synth_outlier_offset(&rng, s->outlier_frac, 0.3, 2.7, &fl, &truth->outliers);
             if (s->quant_z > 0.0) pz = floor(pz / s->quant_z + 0.5) * s->quant_z;
             if (*n >= cap) {
                 snprintf(err, err_size, "synth: capacity: more than %zu points", cap);

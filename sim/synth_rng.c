@@ -1,8 +1,10 @@
 // Seeded deterministic random numbers for the synthesiser: splitmix64 expands the seed into the state of
 // xoshiro256** (Blackman and Vigna), which is fast, has a 2^256 period and gives the same sequence on every
 // platform; gaussian draws by the Box-Muller transform, consumed in pairs.
+// Also the scanners' shared outlier draw (synth_outlier_offset).
 #include <math.h>   // sqrt, log, cos, sin
 #include "synth.h"  // synth_rng
+#include "synth_model.h" // synth_outlier_offset
 
 static uint64_t splitmix64(uint64_t *x) {
     uint64_t z = (*x += 0x9E3779B97F4A7C15ull);
@@ -50,4 +52,14 @@ double synth_rng_gauss(synth_rng *r) {
     r->spare = rad * sin(ang);
     r->has_spare = 1;
     return rad * cos(ang);
+}
+
+double synth_outlier_offset(synth_rng *r, double frac, double mag_lo, double mag_span, uint8_t *flag,
+                            size_t *outliers) {
+    *flag = 0;
+    if (!(synth_rng_uniform(r) < frac)) return 0.0;
+    double mag = mag_lo + mag_span * synth_rng_uniform(r);
+    *flag = SYNTH_FLAG_OUTLIER;
+    (*outliers)++;
+    return synth_rng_uniform(r) < 0.5 ? -mag : mag;
 }
