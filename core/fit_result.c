@@ -94,8 +94,29 @@ static core_err no_ridge(fit_result *r, const char *why) {
     return CORE_ERR_NO_RIDGE;
 }
 
+// Turns the best pose into its canonical twin (fit.h: the axis's largest-magnitude component
+// positive) before anything is measured: the template is the same surface under x -> -x, y -> -y,
+// but its sample points are not placed symmetrically along x, so M, H and D must be taken on the
+// sampling a user rebuilds from the reported parameters, not on its mirror image.
+static void canonicalise_best(fit_state *st) {
+    float *R = st->best_pose.R;
+    uint32_t big = 0;
+    for (uint32_t k = 1; k < 3u; k++)
+        if (fm_absf(R[k * 3u]) > fm_absf(R[big * 3u])) big = k;
+    if (!(R[big * 3u] < 0.0f)) return;
+    for (uint32_t k = 0; k < 3u; k++) {
+        R[k * 3u] = -R[k * 3u];
+        R[k * 3u + 1u] = -R[k * 3u + 1u];
+    }
+    float *v = st->best_intr;
+    float c1y = v[FIT_C1Y], c1z = v[FIT_C1Z];
+    v[FIT_C1Y] = -v[FIT_C3Y], v[FIT_C1Z] = v[FIT_C3Z];
+    v[FIT_C3Y] = -c1y, v[FIT_C3Z] = c1z;
+}
+
 core_err fit_finalise(fit_state *st) {
     fit_result *r = &st->result;
+    canonicalise_best(st);
     st->ref = st->best_pose;
     st->stage_surface = false; // the measures below are plain means over the footprint
     float v[FIT_PARAMS_MAX];
