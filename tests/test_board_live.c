@@ -15,6 +15,7 @@
 #include <time.h>          // clock_gettime
 #include <unistd.h>        // fork, execl
 #include <modbus.h>        // modbus_new_tcp
+#include "../core/config.h" // TEMPLATE_POINTS_MAX
 #include "../board/regmap.h" // REG_*
 #include "check.h"         // RUN, CHECK
 
@@ -193,6 +194,10 @@ static void test_fit_busy_and_latency(void) {
         return;
     CHECK(upload_all(m) == 0);
     set_vertical_probe(m);
+    // The largest template makes the fit last long enough (tens of ms) to poll it many times however
+    // fast the machine; the claim under test is the answer time during a fit, not the fit's speed.
+    uint16_t big_m[2] = {(uint16_t)(TEMPLATE_POINTS_MAX >> 16), (uint16_t)(TEMPLATE_POINTS_MAX & 0xffffu)};
+    CHECK(modbus_write_registers(m, REG_P_M, 2, big_m) == 2);
     uint16_t rseq0 = reg(m, REG_STATUS_RESULT_SEQ), st[20], p[2];
     CHECK(cmd(m, CMD_START_FIT) == 2);
     reg_put_f32(p, 2.0f);
