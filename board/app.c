@@ -503,21 +503,6 @@ static void fit_begin_now(uint64_t now_us) {
     app.slice_evals = 8;
 }
 
-// Progress from the stage position (read-only look at the fit's private state: only a display).
-static uint16_t fit_progress(void) {
-    const fit_state *st = &app_fit;
-    if (st->stages_n == 0 || st->runs_n == 0 || !st->stages)
-        return 0;
-    uint32_t stage_budget = st->stages[st->stage < st->stages_n ? st->stage : 0].evals_max;
-    float in_stage = stage_budget ? (float)st->stage_evals / (float)stage_budget : 0.0f;
-    if (in_stage > 1.0f)
-        in_stage = 1.0f;
-    float done = ((float)st->run * (float)st->stages_n + (float)st->stage + in_stage) /
-                 ((float)st->runs_n * (float)st->stages_n);
-    uint32_t pm = (uint32_t)(done * 1000.0f);
-    return (uint16_t)(pm > 999u ? 999u : pm);
-}
-
 static void fit_slice(uint32_t slice_us) {
     uint64_t t0 = clock_now_us();
     int rc = fit_step(&app_fit, app.slice_evals);
@@ -532,8 +517,12 @@ static void fit_slice(uint32_t slice_us) {
     else if (dt > slice_us && app.slice_evals > 1u)
         app.slice_evals /= 2u;
     if (rc == FIT_RUNNING || rc == FIT_SUSPENDED) {
-        app.evals = app_fit.evals;
-        app.progress = fit_progress();
+        // PROGRESS from the fit's public report; 1000 is written only when the result latches.
+        fit_progress_info info;
+        if (fit_get_progress(&app_fit, &info) == CORE_OK) {
+            app.evals = info.evaluations;
+            app.progress = info.permille > 999u ? 999u : info.permille;
+        }
         return;
     }
     if (rc == CORE_OK || rc == CORE_ERR_NO_RIDGE) {
