@@ -3,11 +3,13 @@
 // a grid of two, around the fitted p (an automatic fit first) with everything else held. h and w ranges
 // are absolute values (mm); tx, ty, tz offsets (mm) along the ridge, across it and along the normal;
 // rx, ry, rz rotations (degrees) about those axes. CSV: one row per point; SVG: line plot of M and H
-// (one parameter) or a heat map of M (two). Exit 0, 1 when the scan or the fit fails, 2 for bad options.
-#include <math.h>          // cos, sin
+// (one parameter: M and H in stacked panels, markers at the fit and at the minimum of M) or a heat
+// map of M (two: the fit and the minimum marked); both drawn by svg_plot.c. Prints where M is least.
+// Exit 0, 1 when the scan or the fit fails or a file cannot be written, 2 for bad options.
+#include <math.h>          // cos, sin, isfinite
 #include <stdio.h>         // fopen
 #include <stdlib.h>        // strtod
-#include <string.h>        // strcmp
+#include <string.h>        // strcmp, strrchr
 #include <time.h>          // clock_gettime
 #include "../core/bins.h"  // bins_build_cloud
 #include "../core/cloud.h" // cloud
@@ -15,6 +17,7 @@
 #include "cmd.h"           // cmd_sweep
 #include "fit_options.h"   // fit_options_parse
 #include "scan_io.h"       // scan_load_cloud
+#include "svg_plot.h"      // svg_write_lines, svg_write_heat
 
 #define SWEEP_N_MAX 201
 
@@ -25,6 +28,13 @@ static fit_state sw_st;
 static double sw_M[SWEEP_N_MAX * SWEEP_N_MAX], sw_H[SWEEP_N_MAX * SWEEP_N_MAX];
 
 static const char *const sw_names[] = {"tx", "ty", "tz", "rx", "ry", "rz", "h", "w"};
+// Axis labels (with units) of each parameter: pose parameters are offsets from the fitted pose.
+static const char *const sw_axis[] = {
+    "tx: shift along the ridge from the fit (mm)", "ty: shift across the ridge from the fit (mm)",
+    "tz: shift along the normal from the fit (mm)", "rx: rotation about the ridge axis from the fit (deg)",
+    "ry: rotation about the across axis from the fit (deg)", "rz: rotation about the normal from the fit (deg)",
+    "h: ridge height (mm)", "w: ridge width, FWHM (mm)"};
+static const char *const sw_units[] = {"mm", "mm", "mm", "deg", "deg", "deg", "mm", "mm"};
 
 static int param_index(const char *s) {
     for (int i = 0; i < 8; i++)
@@ -73,49 +83,55 @@ static fit_params apply(const fit_params *base, int p, double value) {
     return q;
 }
 
-static void svg_line(FILE *f, const double *xs, int n, const char *pname) {
-    double ymax = 0;
-    for (int i = 0; i < n; i++) ymax = fmax(ymax, fmax(sw_M[i], sw_H[i]));
-    if (!(ymax > 0)) ymax = 1;
-    double W = 640, Hh = 400, L = 60, B = 40;
-    fprintf(f, "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"%g\" height=\"%g\">\n", W, Hh);
-    fprintf(f, "<rect width=\"100%%\" height=\"100%%\" fill=\"white\"/>\n");
-    fprintf(f, "<line x1=\"%g\" y1=\"%g\" x2=\"%g\" y2=\"%g\" stroke=\"black\"/>\n", L, Hh - B, W - 10, Hh - B);
-    fprintf(f, "<line x1=\"%g\" y1=\"10\" x2=\"%g\" y2=\"%g\" stroke=\"black\"/>\n", L, L, Hh - B);
-    const double *ys[2] = {sw_M, sw_H};
-    const char *col[2] = {"#1f77b4", "#d62728"};
-    for (int c = 0; c < 2; c++) {
-        fprintf(f, "<polyline fill=\"none\" stroke=\"%s\" stroke-width=\"2\" points=\"", col[c]);
-        for (int i = 0; i < n; i++)
-            fprintf(f, "%.1f,%.1f ", L + (W - L - 10) * (xs[i] - xs[0]) / (xs[n - 1] - xs[0]),
-                    (Hh - B) - (Hh - B - 10) * ys[c][i] / ymax);
-        fprintf(f, "\"/>\n");
-    }
-    fprintf(f, "<text x=\"%g\" y=\"%g\" font-size=\"14\">%s from %.4g to %.4g</text>\n", L + 150, Hh - 10, pname, xs[0],
-            xs[n - 1]);
-    fprintf(f, "<text x=\"5\" y=\"20\" font-size=\"12\">%.3g mm</text>\n", ymax);
-    fprintf(f, "<text x=\"%g\" y=\"30\" font-size=\"14\" fill=\"%s\">M(T(p),S)</text>\n", W - 200, col[0]);
-    fprintf(f, "<text x=\"%g\" y=\"50\" font-size=\"14\" fill=\"%s\">H(T(p),S)</text>\n", W - 200, col[1]);
-    fprintf(f, "</svg>\n");
+// The swept value of parameter p at the fit: h and w absolute, pose offsets 0.
+static double centre_of(int p, const fit_result *r) {
+    return p == 6 ? (double)r->h : p == 7 ? (double)r->w : 0.0;
 }
 
-static void svg_heat(FILE *f, int n1, int n2, const char *p1, const char *p2, const double r1[2], const double r2[2]) {
-    double lo = sw_M[0], hi = sw_M[0];
-    for (int i = 0; i < n1 * n2; i++) lo = fmin(lo, sw_M[i]), hi = fmax(hi, sw_M[i]);
-    double cw = 480.0 / n1, ch = 480.0 / n2;
-    fprintf(f, "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"600\" height=\"560\">\n");
-    fprintf(f, "<rect width=\"100%%\" height=\"100%%\" fill=\"white\"/>\n");
-    for (int j = 0; j < n2; j++)
-        for (int i = 0; i < n1; i++) {
-            double t = hi > lo ? (sw_M[j * n1 + i] - lo) / (hi - lo) : 0; // dark = low M (as the paper's Fig. 6)
-            int g = (int)(255 * t);
-            fprintf(f, "<rect x=\"%.2f\" y=\"%.2f\" width=\"%.2f\" height=\"%.2f\" fill=\"rgb(%d,%d,%d)\"/>\n",
-                    60 + i * cw, 10 + (n2 - 1 - j) * ch, cw + 0.5, ch + 0.5, g, g, g);
-        }
-    fprintf(f, "<text x=\"200\" y=\"520\" font-size=\"14\">%s %.4g .. %.4g (right)</text>\n", p1, r1[0], r1[1]);
-    fprintf(f, "<text x=\"200\" y=\"545\" font-size=\"14\">%s %.4g .. %.4g (up); dark = low M %.3g..%.3g mm</text>\n",
-            p2, r2[0], r2[1], lo, hi);
-    fprintf(f, "</svg>\n");
+// Index of the least finite M of n, or -1 when none is finite.
+static int min_index(int n) {
+    int best = -1;
+    for (int i = 0; i < n; i++)
+        if (isfinite(sw_M[i]) && (best < 0 || sw_M[i] < sw_M[best])) best = i;
+    return best;
+}
+
+static const char *base_name(const char *path) {
+    const char *s = strrchr(path, '/');
+    return s ? s + 1 : path;
+}
+
+// The sweep as a plot: M and H along p1 (p2 < 0), else a heat map of M over p1 x p2. x1[i], x2[j]
+// the swept values; imin the least M (or -1). Returns svg_write_*'s status.
+static int write_svg(FILE *g, const char *path, int p1, int p2, const double *x1, int n1, const double *x2, int n2,
+                     const fit_result *r, int imin) {
+    char title[256], sub[256], fit1[64], fit2[64], min1[96];
+    double c1 = centre_of(p1, r), c2 = p2 >= 0 ? centre_of(p2, r) : 0.0;
+    double m1 = imin >= 0 ? x1[imin % n1] : (double)NAN, m2 = imin >= 0 && p2 >= 0 ? x2[imin / n1] : (double)NAN;
+    snprintf(fit1, sizeof fit1, "fit %.4g %s", c1, sw_units[p1]);
+    if (p2 < 0) {
+        snprintf(title, sizeof title, "Sensitivity of M and H to %s: %s", sw_names[p1], base_name(path));
+        snprintf(sub, sizeof sub, "around the fit (h %.4f mm, w %.4f mm); min M %.4g mm at %s = %.4g %s", (double)r->h,
+                 (double)r->w, imin >= 0 ? sw_M[imin] : (double)NAN, sw_names[p1], m1, sw_units[p1]);
+        snprintf(min1, sizeof min1, "min M at %.4g %s", m1, sw_units[p1]);
+        svg_lines L = {.title = title, .subtitle = sub, .x_label = sw_axis[p1], .x = x1, .n = n1, .n_series = 2,
+                       .y = {sw_M, sw_H}, .y_label = {"M(T(p),S) (mm)", "H(T(p),S) (mm)"},
+                       .legend = {"M(T(p),S): mean distance (top)", "H(T(p),S): max distance (bottom)"},
+                       .n_marks = imin >= 0 ? 2 : 1,
+                       .marks = {{SVG_MARK_FIT, c1, 0, fit1}, {SVG_MARK_MIN, m1, 0, min1}}};
+        return svg_write_lines(g, &L);
+    }
+    snprintf(title, sizeof title, "M(T(p),S) over %s x %s: %s", sw_names[p1], sw_names[p2], base_name(path));
+    snprintf(sub, sizeof sub, "around the fit (h %.4f mm, w %.4f mm); min M %.4g mm at %s = %.4g %s, %s = %.4g %s",
+             (double)r->h, (double)r->w, imin >= 0 ? sw_M[imin] : (double)NAN, sw_names[p1], m1, sw_units[p1], sw_names[p2],
+             m2, sw_units[p2]);
+    snprintf(fit2, sizeof fit2, "fit");
+    snprintf(min1, sizeof min1, "min %.4g mm", imin >= 0 ? sw_M[imin] : (double)NAN);
+    svg_heat Hm = {.title = title, .subtitle = sub, .x_label = sw_axis[p1], .y_label = sw_axis[p2],
+                   .z_label = "M(T(p),S) (mm)", .nx = n1, .ny = n2, .x_lo = x1[0], .x_hi = x1[n1 - 1],
+                   .y_lo = x2[0], .y_hi = x2[n2 - 1], .z = sw_M, .n_marks = imin >= 0 ? 2 : 1,
+                   .marks = {{SVG_MARK_FIT, c1, c2, fit2}, {SVG_MARK_MIN, m1, m2, min1}}};
+    return svg_write_heat(g, &Hm);
 }
 
 static uint64_t sw_clock(void *ctx) {
@@ -201,32 +217,40 @@ int cmd_sweep(int argc, char **argv) {
         return 1;
     }
     fprintf(f, "%s%s%s,M,H\n", sw_names[p1], p2 >= 0 ? "," : "", p2 >= 0 ? sw_names[p2] : "");
-    double xs[SWEEP_N_MAX];
+    static double x1s[SWEEP_N_MAX], x2s[SWEEP_N_MAX];
+    for (int i = 0; i < n1; i++) x1s[i] = r1[0] + (r1[1] - r1[0]) * i / (n1 - 1);
+    for (int j = 0; j < n2; j++) x2s[j] = p2 >= 0 ? r2[0] + (r2[1] - r2[0]) * j / (n2 - 1) : 0.0;
+    uint32_t m = cfg.m ? cfg.m : TEMPLATE_POINTS_DEFAULT;
     for (int j = 0; j < n2; j++)
         for (int i = 0; i < n1; i++) {
-            double x1 = r1[0] + (r1[1] - r1[0]) * i / (n1 - 1), x2 = p2 >= 0 ? r2[0] + (r2[1] - r2[0]) * j / (n2 - 1) : 0;
-            xs[i] = x1;
-            fit_params q = apply(&r.params, p1, x1);
-            if (p2 >= 0) q = apply(&q, p2, x2);
+            fit_params q = apply(&r.params, p1, x1s[i]);
+            if (p2 >= 0) q = apply(&q, p2, x2s[j]);
             float M = NAN, H = NAN;
-            core_err e = fit_measure_params(&sw_st, &q, cfg.m ? cfg.m : TEMPLATE_POINTS_DEFAULT, &M, &H);
-            if (e != CORE_OK) M = H = NAN;
+            if (fit_measure_params(&sw_st, &q, m, &M, &H) != CORE_OK) M = H = NAN;
             sw_M[j * n1 + i] = (double)M, sw_H[j * n1 + i] = (double)H;
-            if (p2 >= 0) fprintf(f, "%.6g,%.6g,%.6g,%.6g\n", x1, x2, (double)M, (double)H);
-            else fprintf(f, "%.6g,%.6g,%.6g\n", x1, (double)M, (double)H);
+            if (p2 >= 0) fprintf(f, "%.6g,%.6g,%.6g,%.6g\n", x1s[i], x2s[j], (double)M, (double)H);
+            else fprintf(f, "%.6g,%.6g,%.6g\n", x1s[i], (double)M, (double)H);
         }
-    fclose(f);
+    if (fclose(f) != 0) {
+        fprintf(stderr, "ridgefit sweep: cannot write %s\n", csv);
+        return 1;
+    }
+    int imin = min_index(n1 * n2);
     if (svg) {
         FILE *g = fopen(svg, "w");
-        if (!g) {
-            fprintf(stderr, "ridgefit sweep: cannot write %s\n", svg);
+        int rc = g ? write_svg(g, path, p1, p2, x1s, n1, x2s, n2, &r, imin) : -2;
+        if (g && fclose(g) != 0) rc = -2;
+        if (rc != 0) {
+            fprintf(stderr, "ridgefit sweep: %s: %s\n", svg, rc == -1 ? "no finite M to plot" : "cannot write");
             return 1;
         }
-        if (p2 >= 0) svg_heat(g, n1, n2, sw_names[p1], sw_names[p2], r1, r2);
-        else svg_line(g, xs, n1, sw_names[p1]);
-        fclose(g);
     }
     printf("swept %s%s%s around the fit (h %.4f, w %.4f): %d points -> %s%s%s\n", sw_names[p1], p2 >= 0 ? " x " : "",
            p2 >= 0 ? sw_names[p2] : "", (double)r.h, (double)r.w, n1 * n2, csv, svg ? ", " : "", svg ? svg : "");
+    if (imin < 0) printf("min M: none (no parameter set of the sweep could be measured)\n");
+    else if (p2 < 0) printf("min M %.6g mm at %s %.6g %s\n", sw_M[imin], sw_names[p1], x1s[imin], sw_units[p1]);
+    else
+        printf("min M %.6g mm at %s %.6g %s, %s %.6g %s\n", sw_M[imin], sw_names[p1], x1s[imin % n1], sw_units[p1],
+               sw_names[p2], x2s[imin / n1], sw_units[p2]);
     return 0;
 }
