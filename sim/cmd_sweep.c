@@ -108,7 +108,7 @@ static int write_svg(FILE *g, const char *path, int p1, int p2, const double *x1
     char title[256], sub[256], fit1[64], fit2[64], min1[96];
     double c1 = centre_of(p1, r), c2 = p2 >= 0 ? centre_of(p2, r) : 0.0;
     double m1 = imin >= 0 ? x1[imin % n1] : (double)NAN, m2 = imin >= 0 && p2 >= 0 ? x2[imin / n1] : (double)NAN;
-    snprintf(fit1, sizeof fit1, "fit %.4g %s", c1, sw_units[p1]);
+    snprintf(fit1, sizeof fit1, "fit %.5g %s", c1, sw_units[p1]);
     if (p2 < 0) {
         snprintf(title, sizeof title, "Sensitivity of M and H to %s: %s", sw_names[p1], base_name(path));
         snprintf(sub, sizeof sub, "around the fit (h %.4f mm, w %.4f mm); min M %.4g mm at %s = %.4g %s", (double)r->h,

@@ -110,12 +110,15 @@ static void x_ticks(FILE *f, const px_map *m, const svg_ticks *t, double y_top, 
 }
 
 // Horizontal grid lines and tick labels of a y axis at x_left over the band x_left..x_right.
-static void y_ticks(FILE *f, const px_map *m, const svg_ticks *t, double x_left, double x_right) {
+// (panel: the class "p<panel>" besides "ytick", so a reader tells the panels apart.)
+static void y_ticks(FILE *f, const px_map *m, const svg_ticks *t, double x_left, double x_right, int panel) {
+    char attrs[96];
+    snprintf(attrs, sizeof attrs, "class=\"ytick p%d\" dy=\"0.35em\" font-size=\"12\" text-anchor=\"end\"", panel);
     for (int i = 0; i < t->n; i++) {
         double v = tick_value(t, i), y = px(m, v);
         svg_line(f, x_left, y, x_right, y, "class=\"ygrid\" stroke=\"#e3e3e3\"");
         svg_line(f, x_left - 5, y, x_left, y, "stroke=\"black\"");
-        svg_text(f, x_left - 8, y + 4, "class=\"ytick\" font-size=\"12\" text-anchor=\"end\"", "%.*f", t->decimals, v);
+        svg_text(f, x_left - 8, y, attrs, "%.*f", t->decimals, v);
     }
 }
 
@@ -194,7 +197,7 @@ static void line_mark(FILE *f, const svg_mark *mk, const svg_mark *other, const 
 }
 
 // Approximate width in pixels of 12 px text (DejaVu Sans averages ~0.6 em per character).
-static double text_width12(const char *s) { return 7.0 * (double)strlen(s); }
+static double text_width12(const char *s) { return 6.6 * (double)strlen(s); }
 
 // Legend row: a swatch and a name per series and per marker, centred at y.
 static void lines_legend(FILE *f, const svg_lines *p, double x, double y) {
@@ -240,7 +243,7 @@ int svg_write_lines(FILE *f, const svg_lines *p) {
         double h = s == 0 ? h0 : h1, y_bot = y_top + h;
         px_map my = {ty[s].lo, ty[s].hi, y_bot, y_top};
         x_ticks(f, &mx, &tx, y_top, y_bot, s == p->n_series - 1);
-        y_ticks(f, &my, &ty[s], L, W - R);
+        y_ticks(f, &my, &ty[s], L, W - R, s);
         series_path(f, p, s, &mx, &my);
         frame(f, L, y_top, W - R, y_bot);
         y_label(f, 22, y_top + h / 2, p->y_label[s] ? p->y_label[s] : "");
@@ -298,7 +301,7 @@ static void colour_bar(FILE *f, double x0, double y_top, double y_bot, double zl
         for (int i = 0; i < t.n; i++) {
             double v = tick_value(&t, i), y = px(&m, v);
             svg_line(f, x0 + 18, y, x0 + 23, y, "stroke=\"black\"");
-            svg_text(f, x0 + 26, y + 4, "class=\"ctick\" font-size=\"12\"", "%.*f", t.decimals, v);
+            svg_text(f, x0 + 26, y, "class=\"ctick\" dy=\"0.35em\" font-size=\"12\"", "%.*f", t.decimals, v);
         }
     }
     y_label(f, x0 + 82, (y_top + y_bot) / 2, label ? label : "");
@@ -353,7 +356,7 @@ int svg_write_heat(FILE *f, const svg_heat *p) {
     for (int i = 0; i < ty.n; i++) {
         double v = tick_value(&ty, i), y = px(&my, v);
         svg_line(f, L - 5, y, L, y, "stroke=\"black\"");
-        svg_text(f, L - 8, y + 4, "class=\"ytick\" font-size=\"12\" text-anchor=\"end\"", "%.*f", ty.decimals, v);
+        svg_text(f, L - 8, y, "class=\"ytick\" dy=\"0.35em\" font-size=\"12\" text-anchor=\"end\"", "%.*f", ty.decimals, v);
     }
     frame(f, L, top, L + side, top + side);
     for (int k = 0; k < p->n_marks; k++) heat_mark(f, &p->marks[k], &mx, &my);

@@ -2,9 +2,10 @@
 // in stacked panels sharing one x axis, and a heat map with a colour scale. Both have axes with
 // "nice" ticks (1-2-5 steps), light grid lines, axis labels with units, a title, a legend, and
 // markers at given points (the fit, the minimum). Elements a reader or a test looks for carry a
-// class: text "xtick" / "ytick" / "ctick" (colour bar) holding a tick's number at the tick's
-// pixel x (xtick) or y (ytick, ctick); "mark-fit" / "mark-min" on the marker line (x1 = its pixel
-// x) of a line plot and on the marker circle (cx, cy) of a heat map; polyline "series0", "series1".
+// class: text "xtick" / "ytick" / "ctick" (colour bar) holding a tick's number, its x (xtick) or
+// y (ytick, ctick) attribute the tick's pixel (y ticks also carry "p0" / "p1": the panel of a line
+// plot); "mark-fit" / "mark-min" on the marker line (x1 = its pixel x) of a line plot and on the
+// marker circle (cx, cy) of a heat map; the polylines of the series "series0", "series1".
 // Used by ridgefit sweep (sim/cmd_sweep.c) for the paper's Figs. 6 and 7.
 #ifndef SIM_SVG_PLOT_H
 #define SIM_SVG_PLOT_H
