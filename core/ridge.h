@@ -100,8 +100,11 @@ void ridge_profile_controls(float h, float w, float a, float cy[RIDGE_PROFILE_CP
 // Evaluated at the y of each vertex's offset point (vertex + r * normal), so flanks stay dense;
 // offset points that fold back (concave parts tighter than the ball) are dropped. The first and last
 // output vertices are at py[0] and py[n-1]. minus_r != 0 subtracts r (the vertical probe).
+// Cost O(n log n) (an exact upper envelope of the vertices' circles plus each segment's offset line
+// over the few outputs it covers), whatever r; about 4 KB of stack.
 // @retval CORE_OK
 // @retval CORE_ERR_ARG       NULL, n < 2, r < 0, y decreasing somewhere, out_max < n
+// @retval CORE_ERR_CAPACITY  n > RIDGE_PROFILE_SAMPLES_MAX
 // @retval CORE_ERR_NAN       a coordinate or r is not finite
 core_err ridge_profile_dilate(const float *py, const float *pz, uint32_t n, float r, int minus_r,
                               float *oy, float *oz, uint32_t out_max, uint32_t *n_out);

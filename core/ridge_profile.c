@@ -4,6 +4,7 @@
 #include "spline.h" // spline_basis
 #include "fmath.h"  // fm_sqrtf, fm_isfinite
 #include <float.h>  // FLT_MAX
+#include <stdbool.h> // bool
 
 // Bump control points as multiples of w (outermost first), and the shoulder height as a fraction of
 // h. Chosen (once, offline, by a least-squares fit) so the curve stays within 0.36% of h of the
@@ -140,39 +141,111 @@ core_err ridge_measure(const ridge_shape *s, float *h_out, float *w_out) {
     return ridge_measure_controls(cy, cz, h_out, w_out);
 }
 
-// First index i with py[i] >= y (n if none), by bisection (py non-decreasing).
-static uint32_t lower_bound(const float *py, uint32_t n, float y) {
+// The ball-centre envelope is max(V, S): V(y) the upper envelope of the vertices' semicircles
+// f_i(y) = pz_i + sqrt(r^2 - (y - py_i)^2) on |y - py_i| <= r, S(y) the highest segment offset line
+// (segment moved by r along its upward normal) over y. The f_i are translates of one strictly concave
+// function, so f_j - f_i (py_i < py_j) strictly increases where both exist: any two cross at most once
+// and the later one wins to the right of the crossing (pseudo-lines). Their upper envelope is then
+// built like a convex hull, in one pass over the vertices with a stack (each vertex pushed and popped
+// at most once), and read at the sorted output abscissae with one forward cursor. Each segment's offset
+// line covers an interval of width ey, so it is scattered onto the few outputs inside it. O(n log n)
+// instead of O(n * vertices within r).
+
+// The vertex i's semicircle at y; -FLT_MAX outside its reach [py_i - r, py_i + r] (tested as written,
+// so a y rounded onto the reach's end counts as inside).
+static float disc_top(const float *py, const float *pz, uint32_t i, float r, float y) {
+    if (!(py[i] >= y - r && py[i] <= y + r)) return -FLT_MAX;
+    float dy = y - py[i];
+    return pz[i] + fm_sqrtf(fm_maxf(0.0f, r * r - dy * dy));
+}
+
+// Bisection steps for a crossing the closed form misses (rounding): 2^-40 of the overlap.
+#define DISC_CROSS_BISECT 40u
+
+// Where f_j starts to beat f_i (py_i < py_j): the overlap's start when j is above i there, its end
+// when i is still above at the end (or the reaches do not overlap), else their crossing inside.
+static float disc_cross(const float *py, const float *pz, uint32_t i, uint32_t j, float r) {
+    const float lo = py[j] - r, hi = py[i] + r;
+    if (!(lo < hi)) return hi; // reaches only touch (or there is a gap): j takes over where i ends
+    if (pz[j] >= disc_top(py, pz, i, r, lo)) return lo;
+    if (disc_top(py, pz, j, r, hi) < pz[i]) return hi;
+    // Equal circles meet on the bisector; the crossing of the upper halves is the upper meeting point.
+    float dy = py[j] - py[i], dz = pz[j] - pz[i], d2 = dy * dy + dz * dz;
+    float q = r * r - 0.25f * d2;
+    if (q > 0.0f && d2 > 0.0f) {
+        float k = fm_sqrtf(q / d2);
+        return fm_clampf(0.5f * (py[i] + py[j]) - k * dz, lo, hi);
+    }
+    float a = lo, b = hi; // j below at a, above at b
+    for (uint32_t it = 0u; it < DISC_CROSS_BISECT; it++) {
+        float m = 0.5f * (a + b);
+        if (disc_top(py, pz, j, r, m) >= disc_top(py, pz, i, r, m)) b = m;
+        else a = m;
+    }
+    return b;
+}
+
+// V at the n_out sorted abscissae oy into oz: stack envelope of the vertices' semicircles. stk / brk:
+// scratch of n entries (envelope function indices and the abscissae where each starts).
+static void vertex_envelope(const float *py, const float *pz, uint32_t n, float r, const float *oy, float *oz,
+                            uint32_t n_out, uint32_t *stk, float *brk) {
+    uint32_t top = 0u; // entries on the stack
+    for (uint32_t j = 0u; j < n; j++) {
+        float x = -FLT_MAX;
+        bool skip = false;
+        while (top > 0u) { // pops at most n in all
+            uint32_t i = stk[top - 1u];
+            if (py[i] == py[j]) { // same centre: the higher one dominates everywhere
+                if (pz[j] <= pz[i]) {
+                    skip = true;
+                    break;
+                }
+                top--;
+                continue;
+            }
+            x = disc_cross(py, pz, i, j, r);
+            if (x <= brk[top - 1u]) {
+                top--;
+                x = -FLT_MAX;
+                continue;
+            }
+            break;
+        }
+        if (skip) continue;
+        stk[top] = j;
+        brk[top] = top == 0u ? -FLT_MAX : x;
+        top++;
+    }
+    uint32_t k = 0u;
+    for (uint32_t o = 0u; o < n_out; o++) {
+        float y = oy[o];
+        while (k + 1u < top && brk[k + 1u] <= y) k++;
+        // Neighbouring pieces too: a breakpoint rounded across y costs nothing then.
+        float best = disc_top(py, pz, stk[k], r, y);
+        if (k > 0u) best = fm_maxf(best, disc_top(py, pz, stk[k - 1u], r, y));
+        if (k + 1u < top) best = fm_maxf(best, disc_top(py, pz, stk[k + 1u], r, y));
+        oz[o] = best;
+    }
+}
+
+// First index o with oy[o] >= y (n if none), by bisection (oy increasing).
+static uint32_t lower_bound(const float *oy, uint32_t n, float y) {
     uint32_t lo = 0u, hi = n;
     while (lo < hi) { // halves each pass: at most 32 passes
         uint32_t mid = lo + (hi - lo) / 2u;
-        if (py[mid] < y) lo = mid + 1u;
+        if (oy[mid] < y) lo = mid + 1u;
         else hi = mid;
     }
     return lo;
 }
 
-// z_env(y) for one y: the highest ball centre over the vertices and over the segments' offset lines
-// within reach (the top of the union of capsules), plus the flat continuation beyond the ends.
-static float envelope_at(const float *py, const float *pz, uint32_t n, float r, float y) {
-    float best = -FLT_MAX;
-    if (y <= py[0]) best = pz[0] + r;
-    if (y >= py[n - 1u]) best = fm_maxf(best, pz[n - 1u] + r);
-    const uint32_t lo = lower_bound(py, n, y - r);
-    for (uint32_t i = lo; i < n && py[i] <= y + r; i++) {
-        float dy = y - py[i];
-        best = fm_maxf(best, pz[i] + fm_sqrtf(fm_maxf(0.0f, r * r - dy * dy)));
-    }
-    for (uint32_t j = lo > 0u ? lo - 1u : 0u; j + 1u < n && py[j] <= y + r; j++) {
-        float ey = py[j + 1u] - py[j], ez = pz[j + 1u] - pz[j];
-        float len = fm_sqrtf(ey * ey + ez * ez);
-        if (!(ey > 0.0f) || !(len > 0.0f)) continue; // vertical: its top is a vertex term
-        float ny = -ez / len, nz = ey / len;           // upward unit normal
-        float ya = py[j] + r * ny, yb = py[j + 1u] + r * ny;
-        if (y < ya || y > yb) continue;
-        float f = (y - ya) / ey;
-        best = fm_maxf(best, pz[j] + r * nz + f * ez);
-    }
-    return best;
+// Upward unit normal of segment j (false for a vertical or empty one: its top is a vertex term).
+static bool segment_normal(const float *py, const float *pz, uint32_t j, float *ny, float *nz) {
+    float ey = py[j + 1u] - py[j], ez = pz[j + 1u] - pz[j];
+    float len = fm_sqrtf(ey * ey + ez * ez);
+    if (!(len > 0.0f)) return false;
+    *ny = -ez / len, *nz = ey / len;
+    return ey > 0.0f;
 }
 
 core_err ridge_profile_dilate(const float *py, const float *pz, uint32_t n, float r, int minus_r,
@@ -180,6 +253,7 @@ core_err ridge_profile_dilate(const float *py, const float *pz, uint32_t n, floa
     if (!py || !pz || !oy || !oz || !n_out) return CORE_ERR_ARG;
     if (!fm_isfinite(r)) return CORE_ERR_NAN;
     if (n < 2u || r < 0.0f || out_max < n) return CORE_ERR_ARG;
+    if (n > RIDGE_PROFILE_SAMPLES_MAX) return CORE_ERR_CAPACITY;
     for (uint32_t i = 0u; i < n; i++) {
         if (!fm_isfinite(py[i]) || !fm_isfinite(pz[i])) return CORE_ERR_NAN;
         if (i > 0u && py[i] < py[i - 1u]) return CORE_ERR_ARG;
@@ -187,32 +261,37 @@ core_err ridge_profile_dilate(const float *py, const float *pz, uint32_t n, floa
     const float y0 = py[0], y1 = py[n - 1u];
     const float eps = 1e-6f * (y1 - y0);
     const float sub = minus_r ? r : 0.0f;
+    // Output abscissae: the ends and each inner vertex's offset point (vertex + r * mean normal).
     uint32_t k = 0u;
-    oy[k] = y0;
-    oz[k] = envelope_at(py, pz, n, r, y0) - sub;
-    k++;
+    oy[k++] = y0;
+    float ny0 = 0.0f, nz0 = 0.0f, ny1, nz1;
+    bool has0 = segment_normal(py, pz, 0u, &ny0, &nz0) || (ny0 != 0.0f || nz0 != 0.0f);
     for (uint32_t i = 1u; i + 1u < n; i++) {
-        // Vertex normal: mean of the two segments' upward unit normals.
-        float ny = 0.0f, nz = 0.0f;
-        for (uint32_t side = 0u; side < 2u; side++) {
-            uint32_t a = i - 1u + side;
-            float ey = py[a + 1u] - py[a], ez = pz[a + 1u] - pz[a];
-            float len = fm_sqrtf(ey * ey + ez * ez);
-            if (len > 0.0f) {
-                ny -= ez / len;
-                nz += ey / len;
-            }
-        }
+        ny1 = 0.0f, nz1 = 0.0f;
+        bool has1 = segment_normal(py, pz, i, &ny1, &nz1) || (ny1 != 0.0f || nz1 != 0.0f);
+        float ny = (has0 ? ny0 : 0.0f) + (has1 ? ny1 : 0.0f), nz = (has0 ? nz0 : 0.0f) + (has1 ? nz1 : 0.0f);
+        ny0 = ny1, nz0 = nz1, has0 = has1;
         float nl = fm_sqrtf(ny * ny + nz * nz);
         float q = nl > 0.0f ? py[i] + r * ny / nl : py[i];
         if (q <= oy[k - 1u] + eps || q >= y1 - eps) continue; // folded back (swallowtail) or past the end
-        oy[k] = q;
-        oz[k] = envelope_at(py, pz, n, r, q) - sub;
-        k++;
+        oy[k++] = q;
     }
-    oy[k] = y1;
-    oz[k] = envelope_at(py, pz, n, r, y1) - sub;
-    k++;
+    oy[k++] = y1;
+    // V at every output, then the flat continuation at the ends, then the segments' offset lines.
+    uint32_t stk[RIDGE_PROFILE_SAMPLES_MAX];
+    float brk[RIDGE_PROFILE_SAMPLES_MAX];
+    vertex_envelope(py, pz, n, r, oy, oz, k, stk, brk);
+    oz[0] = fm_maxf(oz[0], pz[0] + r);
+    oz[k - 1u] = fm_maxf(oz[k - 1u], pz[n - 1u] + r);
+    for (uint32_t j = 0u; j + 1u < n; j++) {
+        float ny, nz;
+        if (!segment_normal(py, pz, j, &ny, &nz)) continue;
+        float ey = py[j + 1u] - py[j], ez = pz[j + 1u] - pz[j];
+        float ya = py[j] + r * ny, yb = py[j + 1u] + r * ny;
+        for (uint32_t o = lower_bound(oy, k, ya); o < k && oy[o] <= yb; o++)
+            oz[o] = fm_maxf(oz[o], pz[j] + r * nz + (oy[o] - ya) / ey * ez);
+    }
+    for (uint32_t o = 0u; o < k; o++) oz[o] -= sub;
     *n_out = k;
     return CORE_OK;
 }

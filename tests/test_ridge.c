@@ -7,7 +7,8 @@
 // length; every sample lies on the reference surface; a collinear 15-parameter ridge in another
 // direction equals the rotated 8-parameter one; a bent trajectory's rows are perpendicular to it;
 // the ball envelope equals the analytic offset of a semicircle and a brute-force envelope of the
-// reference curve, is >= profile + r, vertical mode is envelope - r; bad arguments give their codes;
+// reference curve, equals a brute-force max over the vertices and segments of any polyline (folds,
+// walls, gaps), is >= profile + r, vertical mode is envelope - r; bad arguments give their codes;
 // M(T, S) is invariant under a common rigid motion (with core/bins + core/dist); sampling time.
 #include <math.h>           // sqrt, fabs
 #include <stdlib.h>         // rand
@@ -391,6 +392,73 @@ static void dilation_semicircle_analytic(void) {
     }
 }
 
+// The envelope of ANY polyline (not only smooth profiles) equals the brute-force max over every vertex's
+// semicircle and every segment's offset line (double precision) at each output abscissa: random
+// polylines with tight concave folds (swallowtails), vertical walls (repeated y), gaps wider than the
+// ball and balls from tiny to wider than the features. A wrong pick in the fast envelope shows here.
+static double brute_env(const float *py, const float *pz, unsigned n, double r, double y) {
+    double best = -1e30;
+    if (y <= py[0]) best = pz[0] + r;
+    if (y >= py[n - 1]) best = fmax(best, pz[n - 1] + r);
+    for (unsigned i = 0; i < n; i++) {
+        double dy = y - py[i];
+        if (fabs(dy) <= r * (1 + 1e-6)) best = fmax(best, pz[i] + sqrt(fmax(0.0, r * r - dy * dy)));
+    }
+    for (unsigned j = 0; j + 1 < n; j++) {
+        double ey = (double)py[j + 1] - py[j], ez = (double)pz[j + 1] - pz[j], len = sqrt(ey * ey + ez * ez);
+        if (!(ey > 0) || !(len > 0)) continue;
+        double ya = py[j] - r * ez / len, yb = py[j + 1] - r * ez / len;
+        if (y >= ya && y <= yb) best = fmax(best, pz[j] + r * ey / len + (y - ya) / ey * ez);
+    }
+    return best;
+}
+
+static void dilation_equals_brute_force_any_polyline(void) {
+    static float py[RIDGE_PROFILE_SAMPLES_MAX + 1], pz[RIDGE_PROFILE_SAMPLES_MAX + 1];
+    static float oy[RIDGE_PROFILE_SAMPLES_MAX + 1], oz[RIDGE_PROFILE_SAMPLES_MAX + 1];
+    srand(11);
+    double worst = 0;
+    unsigned outputs = 0;
+    for (int t = 0; t < 3000; t++) {
+        unsigned n = 2 + (unsigned)rand() % (RIDGE_PROFILE_SAMPLES_MAX - 1);
+        int kind = t % 4; // 0 dense smooth bump, 1 wavy, 2 sparse wavy with gaps, 3 random heights
+        double y = -5;
+        for (unsigned i = 0; i < n; i++) {
+            double step = kind == 0 ? 0.04 : (double)rand() / RAND_MAX * (kind == 1 ? 0.3 : 2.0);
+            if (rand() % 10 == 0) step = 0; // a vertical wall
+            y += step;
+            py[i] = (float)y;
+            pz[i] = kind == 3 ? (float)(3.0 * rand() / RAND_MAX) : (float)(2.0 * exp(-y * y) + 0.3 * sin(3 * y) * (kind >= 1));
+        }
+        float r = (float)(2.0 * rand() / RAND_MAX);
+        unsigned no = 0;
+        CHECK(ridge_profile_dilate(py, pz, n, r, 0, oy, oz, RIDGE_PROFILE_SAMPLES_MAX, &no) == CORE_OK);
+        CHECK(no >= 2 && no <= n && oy[0] == py[0] && oy[no - 1] == py[n - 1]);
+        for (unsigned j = 0; j < no; j++) {
+            if (j) CHECK(oy[j] > oy[j - 1]);
+            // Skip abscissae within rounding of a reach's end next to a wall: the envelope jumps there.
+            int edge = 0;
+            for (unsigned i = 0; i < n; i++) edge |= fabs(fabs(oy[j] - py[i]) - r) < 1e-5 * (1 + fabs(py[i]));
+            if (edge) continue;
+            // Float abscissae: compare with the brute force over y +- a few ulps (steep walls amplify).
+            double d = 4e-7 * (1 + fabs(oy[j])), e0 = brute_env(py, pz, n, r, oy[j]);
+            double e1 = brute_env(py, pz, n, r, oy[j] - d), e2 = brute_env(py, pz, n, r, oy[j] + d);
+            double lo = fmin(e0, fmin(e1, e2)), hi = fmax(e0, fmax(e1, e2));
+            double err = oz[j] < lo ? lo - oz[j] : (oz[j] > hi ? oz[j] - hi : 0);
+            worst = fmax(worst, err / (1 + fabs(e0)));
+            outputs++;
+        }
+    }
+    printf("  3000 random polylines, %u outputs: worst |envelope - brute force| = %.2e (relative)\n", outputs, worst);
+    CHECK(outputs > 100000);
+    CHECK(worst < 1e-5); // float rounding; a wrong envelope piece is off by ~0.1 or more
+    // Over capacity is an error, never truncation.
+    for (unsigned i = 0; i <= RIDGE_PROFILE_SAMPLES_MAX; i++) py[i] = (float)i, pz[i] = 0;
+    unsigned no = 0;
+    CHECK(ridge_profile_dilate(py, pz, RIDGE_PROFILE_SAMPLES_MAX + 1, 0.5f, 0, oy, oz, RIDGE_PROFILE_SAMPLES_MAX + 1, &no) ==
+          CORE_ERR_CAPACITY);
+}
+
 static void dilated_template_matches_brute_envelope(void) {
     struct { float h, w, r; } cs[] = {{2.0f, 2.7f, 0.5f}, {1.0f, 0.6f, 1.0f}, {-1.0f, 0.5f, 2.0f}, {-2.0f, 3.0f, 0.8f}};
     for (unsigned c = 0; c < 4; c++) {
@@ -546,6 +614,7 @@ int main(void) {
     RUN(bent_rows_perpendicular);
     RUN(dilation_semicircle_analytic);
     RUN(dilated_template_matches_brute_envelope);
+    RUN(dilation_equals_brute_force_any_polyline);
     RUN(bad_arguments);
     RUN(m_invariant_under_rigid_motion);
     CHECK_EXIT();
