@@ -283,7 +283,45 @@ static void heat_cells(FILE *f, const svg_heat *p, double zlo, double zhi, doubl
 }
 
 // Colour bar at x0 over y_top..y_bot for zlo..zhi, with its ticks and label.
-static void colour_bar(FILE *f, double x0, double y_top, double y_bot, double zlo, double zhi, const char *label) {
+// Contour line style at normalised level u: white over the dark low end, black over the light high end.
+static const char *contour_attrs(double u) {
+    return u < 0.6 ? "stroke=\"white\" stroke-opacity=\"0.7\" stroke-width=\"1\""
+                   : "stroke=\"black\" stroke-opacity=\"0.5\" stroke-width=\"1\"";
+}
+
+// Iso-lines of z at the levels of ticks t by marching squares over the sample grid (squares with a
+// NaN corner skipped; a saddle's four crossings paired in edge order), so the valley's shape reads.
+static void heat_contours(FILE *f, const svg_heat *p, const svg_ticks *t, double zlo, double zhi, const px_map *mx,
+                          const px_map *my) {
+    double dx = (p->x_hi - p->x_lo) / (p->nx - 1), dy = (p->y_hi - p->y_lo) / (p->ny - 1);
+    static const int ci[4] = {0, 1, 1, 0}, cj[4] = {0, 0, 1, 1}; // square corners, counter-clockwise
+    for (int k = 0; k < t->n && zhi > zlo; k++) {
+        double lev = tick_value(t, k);
+        fprintf(f, "<path class=\"contour\" fill=\"none\" %s d=\"", contour_attrs((lev - zlo) / (zhi - zlo)));
+        for (int j = 0; j + 1 < p->ny; j++)
+            for (int i = 0; i + 1 < p->nx; i++) {
+                double c[4], ex[4], ey[4];
+                int ne = 0, nan = 0;
+                for (int q = 0; q < 4; q++) nan |= !isfinite(c[q] = p->z[(j + cj[q]) * p->nx + i + ci[q]]);
+                for (int a = 0; a < 4 && !nan; a++) {
+                    int b = (a + 1) % 4;
+                    if ((c[a] < lev) == (c[b] < lev)) continue;
+                    double u = (lev - c[a]) / (c[b] - c[a]);
+                    ex[ne] = p->x_lo + dx * (i + ci[a] + u * (ci[b] - ci[a]));
+                    ey[ne] = p->y_lo + dy * (j + cj[a] + u * (cj[b] - cj[a]));
+                    ne++;
+                }
+                for (int e = 0; e + 1 < ne; e += 2)
+                    fprintf(f, "M%.1f %.1fL%.1f %.1f", px(mx, ex[e]), px(my, ey[e]), px(mx, ex[e + 1]),
+                            px(my, ey[e + 1]));
+            }
+        fputs("\"/>\n", f);
+    }
+}
+
+// Colour bar at x0 over y_top..y_bot for zlo..zhi, with ticks t (the contour levels) and a label.
+static void colour_bar(FILE *f, double x0, double y_top, double y_bot, double zlo, double zhi, const svg_ticks *t,
+                       const char *label) {
     const int steps = 64;
     double hgt = (y_bot - y_top) / steps;
     fputs("<g shape-rendering=\"crispEdges\">\n", f);
@@ -295,13 +333,13 @@ static void colour_bar(FILE *f, double x0, double y_top, double y_bot, double zl
     }
     fputs("</g>\n", f);
     frame(f, x0, y_top, x0 + 18, y_bot);
-    svg_ticks t;
-    if (svg_ticks_nice(zlo, zhi, 0, &t) == 0 && zhi > zlo) {
+    if (zhi > zlo) {
         px_map m = {zlo, zhi, y_bot, y_top};
-        for (int i = 0; i < t.n; i++) {
-            double v = tick_value(&t, i), y = px(&m, v);
+        for (int i = 0; i < t->n; i++) {
+            double v = tick_value(t, i), y = px(&m, v);
+            svg_line(f, x0, y, x0 + 18, y, contour_attrs((v - zlo) / (zhi - zlo)));
             svg_line(f, x0 + 18, y, x0 + 23, y, "stroke=\"black\"");
-            svg_text(f, x0 + 26, y, "class=\"ctick\" dy=\"0.35em\" font-size=\"12\"", "%.*f", t.decimals, v);
+            svg_text(f, x0 + 26, y, "class=\"ctick\" dy=\"0.35em\" font-size=\"12\"", "%.*f", t->decimals, v);
         }
     }
     y_label(f, x0 + 82, (y_top + y_bot) / 2, label ? label : "");
@@ -343,10 +381,14 @@ int svg_write_heat(FILE *f, const svg_heat *p) {
     px_map mx = {p->x_lo - dx / 2, p->x_hi + dx / 2, L, L + side};
     px_map my = {p->y_lo - dy / 2, p->y_hi + dy / 2, top + side, top};
     svg_ticks tx, ty;
-    if (svg_ticks_nice(mx.d_lo, mx.d_hi, 0, &tx) || svg_ticks_nice(my.d_lo, my.d_hi, 0, &ty)) return -1;
+    svg_ticks tz; // colour bar ticks and contour levels
+    if (svg_ticks_nice(mx.d_lo, mx.d_hi, 0, &tx) || svg_ticks_nice(my.d_lo, my.d_hi, 0, &ty) ||
+        svg_ticks_nice(zlo, zhi, 0, &tz))
+        return -1;
     svg_begin(f, W, H);
     svg_titles(f, W / 2.0, p->title, p->subtitle);
     heat_cells(f, p, zlo, zhi, L, top, (double)side / p->nx, (double)side / p->ny);
+    heat_contours(f, p, &tz, zlo, zhi, &mx, &my);
     // Ticks only (no grid over the colours), as short marks outside the frame.
     for (int i = 0; i < tx.n; i++) {
         double v = tick_value(&tx, i), x = px(&mx, v);
@@ -363,7 +405,7 @@ int svg_write_heat(FILE *f, const svg_heat *p) {
     svg_text(f, L + side / 2.0, top + side + 42, "font-size=\"13\" text-anchor=\"middle\"", "%s",
              p->x_label ? p->x_label : "");
     y_label(f, 26, top + side / 2.0, p->y_label ? p->y_label : "");
-    colour_bar(f, L + side + 30, top, top + side, zlo, zhi, p->z_label);
+    colour_bar(f, L + side + 30, top, top + side, zlo, zhi, &tz, p->z_label);
     int n_nan = 0;
     for (int i = 0; i < p->nx * p->ny; i++) n_nan += !isfinite(p->z[i]);
     if (n_nan) svg_text(f, L + side + 30, top + side + 42, "font-size=\"12\"", "grey: no value (%d)", n_nan);

@@ -138,7 +138,8 @@ xt=$(ticks "$tmp/g.svg" xtick x); yt=$(ticks "$tmp/g.svg" ytick y); ct=$(ticks "
 read -r Glo Ghi < <(awk -F, 'NR > 1 { if (n++ == 0) a = b = $3; if ($3 < a) a = $3; if ($3 > b) b = $3 } END { print a, b }' "$tmp/g.csv")
 inside() { awk -v lo="$2" -v hi="$3" '$1 < lo - 1e-12 || $1 > hi + 1e-12 { bad = 1 } END { exit bad || NR == 0 }' <<< "$1"; }
 if [ "$(labels "$xt")" = "-3 -2 -1 0 1 2 3" ] && [ "$(labels "$yt")" = "-2 -1 0 1 2" ] && nice_steps "$ct" \
-    && inside "$ct" "$Glo" "$Ghi" && grep -q '>M(T(p),S) (mm)</text>' "$tmp/g.svg"; then
+    && inside "$ct" "$Glo" "$Ghi" && grep -q '>M(T(p),S) (mm)</text>' "$tmp/g.svg" \
+    && [ "$(grep -c '<path class="contour"[^>]* d="M' "$tmp/g.svg")" -eq "$(echo "$ct" | wc -l)" ]; then
     it_pass sweep_heat_ticks
 else
     it_fail sweep_heat_ticks "x '$(labels "$xt")' y '$(labels "$yt")' colour '$(labels "$ct")' for M $Glo..$Ghi"
