@@ -153,7 +153,9 @@ int cmd_sweep(int argc, char **argv) {
             printf("usage: ridgefit sweep SCAN --param P [--param2 Q] --range LO:HI:N [--range2 LO:HI:N]\n"
                    "         --csv FILE [--svg FILE] [--units mm|m] [--probe surface|centres|vertical --tip-r R]\n"
                    "         [the other fit options of ridgefit fit, for the fit swept around]\n"
-                   "  P, Q: h, w (absolute, mm), tx, ty, tz (offsets, mm), rx, ry, rz (offsets, degrees)\n");
+                   "  P, Q: h, w (absolute, mm), tx, ty, tz (offsets, mm), rx, ry, rz (offsets, degrees)\n"
+                   "  --svg: one parameter: M and H in stacked panels, markers at the fit and the least M;\n"
+                   "         two: heat map of M with contours, a colour scale, the fit and the least M marked\n");
             return 0;
         }
         if (a[0] == '-' && !v) {
