@@ -23,11 +23,13 @@
 // direction within the base plane, locking FIT_H keeps h. The paper's 8 parameters are
 // FIT_MASK_POSE | FIT_MASK_HW; a, len and the bend stay fixed unless a stage frees them.
 //
-// Memory: the caller declares one fit_state (static; sizeof(fit_state) is about 350 KB (host x86-64) at the default
+// Memory: the caller declares one fit_state (static; sizeof(fit_state) is about 360 KB (host x86-64) at the default
 // capacities, dominated by two ridge_template buffers and the transformed points). No allocation.
 // Time: fit_begin costs O(n) plus, for AUTO, a bounded initialisation (angle scan over at most
 // FIT_SUBSET_MAX points); each fit_step(n) costs at most n evaluations, each O(m_stage + subset)
-// nearest-point queries, plus at most one template resample per evaluation; the final slice also
+// nearest-point queries, plus at most one template resample per evaluation (in a surface-only stage
+// an evaluation is one pass over the footprint: the objective, or the least squares' normal
+// equations, which take three profile distances per point); the final slice also
 // computes the reported measures (one full evaluation, D over the footprint: O(n) queries) and the
 // uncertainty (4 evaluations).
 #ifndef CORE_FIT_H
@@ -133,7 +135,9 @@ typedef struct fit_stage {
     float time_fraction;      // stage timeout as a fraction of cfg.time_us_max (0: none; none when
                               // the fit has no time budget); forces the next stage, as in the paper
     bool surface_only;        // objective: the footprint's orthogonal least squares alone, no M (AUTO's
-                              // and D's refinement; needs scan_fraction > 0 and the footprint guard on)
+                              // and D's refinement; needs scan_fraction > 0 and the footprint guard on);
+                              // minimised by Levenberg-Marquardt steps, then the pattern search from
+                              // steps of 1.5 tolerances (core/fit_lm.c)
     float tol_scale;          // convergence tolerances times this (>= 1: a coarse stage that only hands
                               // a near optimum to a finer one stops sooner; 0 counts as 1)
 } fit_stage;

@@ -76,7 +76,7 @@ void fit_profile_init(fit_state *st) {
     ridge_template *t = &st->tmpl[0];
     st->tkey_valid[0] = false;
     st->unit_n = 0;
-    st->ps_valid = false;
+    st->ps.valid = st->ps_dh.valid = st->ps_dw.valid = false;
     // A fixed valid shape: the sampler cannot refuse it (unit_n = 0 would make every residual |z|).
     if (ridge_sample(&s, FIT_SURFACE_M, t) != CORE_OK || t->prof_n < 2u) return;
     uint32_t n = 0;
@@ -86,81 +86,110 @@ void fit_profile_init(fit_state *st) {
     st->unit_n = n;
 }
 
-// The probed profile of (h, w) as a polyline (the config's probe: the profile itself, the ball-centre
-// envelope, or that moved down by r), with its segment vectors and inverse squared lengths (cached).
-static void profile_scale(fit_state *st, float h, float w) {
-    if (st->ps_valid && st->ps_h == h && st->ps_w == w) return;
+// Builds into *pf the probed profile of (h, w) as a polyline (the config's probe: the profile itself,
+// the ball-centre envelope, or that moved down by r), with its segment vectors, inverse squared
+// lengths and the cell table (cached: nothing to do when pf already holds (h, w)).
+static void profile_build(const fit_state *st, fit_profile *pf, float h, float w) {
+    if (pf->valid && pf->h == h && pf->w == w) return;
     uint32_t n = st->unit_n;
-    for (uint32_t k = 0; k < n; k++) st->ps_y[k] = w * st->unit_y[k], st->ps_z[k] = h * st->unit_z[k];
+    for (uint32_t k = 0; k < n; k++) pf->y[k] = w * st->unit_y[k], pf->z[k] = h * st->unit_z[k];
     if (st->cfg.probe != RIDGE_PROBE_SURFACE && st->cfg.tip_r > 0.0f && n >= 2u) {
-        // ps_ey / ps_ez take the envelope, then it goes back (ridge_profile_dilate keeps <= n vertices).
+        // ey / ez take the envelope, then it goes back (ridge_profile_dilate keeps <= n vertices).
         uint32_t n_env = 0;
-        if (ridge_profile_dilate(st->ps_y, st->ps_z, n, st->cfg.tip_r, st->cfg.probe == RIDGE_PROBE_VERTICAL,
-                                 st->ps_ey, st->ps_ez, RIDGE_PROFILE_SAMPLES_MAX, &n_env) == CORE_OK) {
-            for (uint32_t k = 0; k < n_env; k++) st->ps_y[k] = st->ps_ey[k], st->ps_z[k] = st->ps_ez[k];
+        if (ridge_profile_dilate(pf->y, pf->z, n, st->cfg.tip_r, st->cfg.probe == RIDGE_PROBE_VERTICAL, pf->ey,
+                                 pf->ez, RIDGE_PROFILE_SAMPLES_MAX, &n_env) == CORE_OK) {
+            for (uint32_t k = 0; k < n_env; k++) pf->y[k] = pf->ey[k], pf->z[k] = pf->ez[k];
             n = n_env;
         }
     }
-    st->ps_n = n;
+    pf->n = n;
     for (uint32_t k = 0; k + 1u < n; k++) {
-        float ey = st->ps_y[k + 1u] - st->ps_y[k], ez = st->ps_z[k + 1u] - st->ps_z[k];
+        float ey = pf->y[k + 1u] - pf->y[k], ez = pf->z[k + 1u] - pf->z[k];
         float L2 = ey * ey + ez * ez;
-        st->ps_ey[k] = ey, st->ps_ez[k] = ez;
-        st->ps_il2[k] = L2 > 0.0f ? 1.0f / L2 : 0.0f;
+        pf->ey[k] = ey, pf->ez[k] = ez;
+        pf->il2[k] = L2 > 0.0f ? 1.0f / L2 : 0.0f;
     }
-    st->ps_h = h, st->ps_w = w;
-    st->ps_valid = true;
+    // Cell table: lut[c] = the last vertex (at most n - 2) at or left of cell c's start.
+    const uint32_t cells = RIDGE_PROFILE_SAMPLES_MAX;
+    float span = n >= 2u ? pf->y[n - 1u] - pf->y[0] : 0.0f;
+    pf->lut_y0 = n ? pf->y[0] : 0.0f;
+    pf->lut_inv = span > 0.0f ? (float)cells / span : 0.0f;
+    uint32_t k = 0;
+    for (uint32_t c = 0; c < cells; c++) {
+        float yc = pf->lut_y0 + (float)c * (span / (float)cells);
+        while (k + 2u < n && pf->y[k + 1u] <= yc) k++; // k only grows: n steps in all
+        pf->lut[c] = (uint16_t)k;
+    }
+    pf->h = h, pf->w = w;
+    pf->valid = true;
 }
 
-static float segment_d2(const fit_state *st, uint32_t k, float y, float z) {
-    float qy = y - st->ps_y[k], qz = z - st->ps_z[k];
-    float ey = st->ps_ey[k], ez = st->ps_ez[k];
-    float f = fm_clampf((qy * ey + qz * ez) * st->ps_il2[k], 0.0f, 1.0f);
+// The profile of the current (h, w) in st->ps.
+static void profile_scale(fit_state *st, float h, float w) { profile_build(st, &st->ps, h, w); }
+
+static float segment_d2(const fit_profile *pf, uint32_t k, float y, float z) {
+    float qy = y - pf->y[k], qz = z - pf->z[k];
+    float ey = pf->ey[k], ez = pf->ez[k];
+    float f = fm_clampf((qy * ey + qz * ez) * pf->il2[k], 0.0f, 1.0f);
     float dy = qy - f * ey, dz = qz - f * ez;
     return dy * dy + dz * dz;
 }
 
-// Binary search steps over the profile polyline: 2^16 > RIDGE_PROFILE_SAMPLES_MAX.
-#define FIT_PROFILE_SEARCH_STEPS 16u
-
-// Orthogonal distance in the local (y, z) plane from (y, z) to the probed profile polyline
-// (profile_scale done; flat continuation beyond its ends), at most cap: the segment under y, then a
-// walk outwards on both sides that stops once a segment's nearer end is farther across than the best
-// distance so far (or the cap): exact below the cap, usually a few segments. Bounded by ps_n.
-static float profile_distance(const fit_state *st, float y, float z, float cap) {
-    uint32_t n = st->ps_n;
-    const float *py = st->ps_y, *pz = st->ps_z;
+// Orthogonal distance in the local (y, z) plane from (y, z) to the profile polyline *pf (flat
+// continuation beyond its ends), at most cap: the segment under y (from the cell table), then a walk
+// outwards on both sides that stops once a segment's nearer end is farther across than the best
+// distance so far (or the cap): exact below the cap, usually a few segments. Bounded by n.
+// *near_y, *near_z: the nearest point (when the distance is below the cap).
+static float profile_nearest(const fit_profile *pf, float y, float z, float cap, float *near_y, float *near_z) {
+    uint32_t n = pf->n;
+    const float *py = pf->y, *pz = pf->z;
+    *near_y = y, *near_z = 0.0f;
     if (n < 2u) return fm_minf(fm_absf(z), cap);
     float best2 = cap * cap;
+    uint32_t kb = UINT32_MAX;  // nearest segment (UINT32_MAX: an end's flat continuation or the cap)
     uint32_t right, left; // first segment to try on each side (left: UINT32_MAX for none)
     if (y <= py[0]) {
-        best2 = fm_minf(best2, (z - pz[0]) * (z - pz[0]));
+        float d2 = (z - pz[0]) * (z - pz[0]);
+        if (d2 < best2) best2 = d2, *near_z = pz[0];
         right = 0u, left = UINT32_MAX;
     } else if (y >= py[n - 1u]) {
-        best2 = fm_minf(best2, (z - pz[n - 1u]) * (z - pz[n - 1u]));
+        float d2 = (z - pz[n - 1u]) * (z - pz[n - 1u]);
+        if (d2 < best2) best2 = d2, *near_z = pz[n - 1u];
         right = n, left = n - 2u;
     } else {
-        uint32_t lo = 0, hi = n - 1u;
-        for (uint32_t it = 0; it < FIT_PROFILE_SEARCH_STEPS && hi - lo > 1u; it++) {
-            uint32_t mid = (lo + hi) / 2u;
-            if (py[mid] <= y) lo = mid;
-            else hi = mid;
-        }
-        best2 = fm_minf(best2, segment_d2(st, lo, y, z));
+        float cf = (y - pf->lut_y0) * pf->lut_inv;
+        uint32_t c = cf < (float)(RIDGE_PROFILE_SAMPLES_MAX - 1u) ? (uint32_t)cf : RIDGE_PROFILE_SAMPLES_MAX - 1u;
+        uint32_t lo = pf->lut[c];
+        for (uint32_t s = 0; s < n && lo > 0u && py[lo] > y; s++) lo--;        // rounding of the cell
+        for (uint32_t s = 0; s < n && lo + 2u < n && py[lo + 1u] <= y; s++) lo++; // py[lo] <= y < py[lo + 1]
+        float d2 = segment_d2(pf, lo, y, z);
+        if (d2 < best2) best2 = d2, kb = lo;
         right = lo + 1u, left = lo > 0u ? lo - 1u : UINT32_MAX;
     }
     for (uint32_t j = right; j + 1u < n; j++) {
         float dy = py[j] - y;
         if (dy > 0.0f && dy * dy >= best2) break;
-        best2 = fm_minf(best2, segment_d2(st, j, y, z));
+        float d2 = segment_d2(pf, j, y, z);
+        if (d2 < best2) best2 = d2, kb = j;
     }
     for (uint32_t j = left, s = 0; j != UINT32_MAX && s < n; j--, s++) {
         float dy = y - py[j + 1u];
         if (dy > 0.0f && dy * dy >= best2) break;
-        best2 = fm_minf(best2, segment_d2(st, j, y, z));
+        float d2 = segment_d2(pf, j, y, z);
+        if (d2 < best2) best2 = d2, kb = j;
         if (j == 0u) break;
     }
+    if (kb != UINT32_MAX) {
+        float qy = y - py[kb], qz = z - pz[kb];
+        float f = fm_clampf((qy * pf->ey[kb] + qz * pf->ez[kb]) * pf->il2[kb], 0.0f, 1.0f);
+        *near_y = py[kb] + f * pf->ey[kb], *near_z = pz[kb] + f * pf->ez[kb];
+    }
     return fm_sqrtf(best2);
+}
+
+static float profile_distance(const fit_state *st, float y, float z, float cap) {
+    float ny, nz;
+    return profile_nearest(&st->ps, y, z, cap, &ny, &nz);
 }
 
 // geom_apply_inverse_point, the same operations inlined: the footprint loops run it for every point of
@@ -332,6 +361,104 @@ core_err fit_footprint_evidence(fit_state *st, const float v[FIT_PARAMS_MAX], fi
     }
     ev->count = count;
     if (count) ev->ms_feature = sf / (float)count, ev->ms_base = sb / (float)count;
+    return CORE_OK;
+}
+
+// Relative steps of the forward differences in h and w (the profile model is rebuilt at h + dh, w + dw),
+// and the central-difference step of the rotation angles (radians).
+#define FIT_LM_DHW 1e-3f
+#define FIT_LM_DANGLE 1e-3f
+
+core_err fit_footprint_normal_eq(fit_state *st, const float v[FIT_PARAMS_MAX], uint32_t np,
+                                 const uint8_t idx[FIT_PARAMS_MAX], float A[FIT_PARAMS_MAX * FIT_PARAMS_MAX],
+                                 float b[FIT_PARAMS_MAX]) {
+    st->evals++;
+    for (uint32_t k = 0; k < np * np; k++) A[k] = 0.0f;
+    for (uint32_t k = 0; k < np; k++) b[k] = 0.0f;
+    pose ps;
+    if (!feasible(st, v, &ps)) return CORE_OK;
+    // The point selection of footprint_term's least squares (same foot band, windows, stride, cap).
+    float hs = v[FIT_H] >= 0.0f ? 1.0f : -1.0f, ha = fm_absf(v[FIT_H]);
+    float foot_lo = fm_maxf(FIT_FOOT_LO * ha, 3.0f * st->noise_sigma), foot_hi = FIT_FOOT_HI * ha;
+    if (!footprint_covers(st, &ps, v)) footprint_gather(st, &ps, v);
+    profile_scale(st, v[FIT_H], v[FIT_W]);
+    bool need_h = false, need_w = false;
+    for (uint32_t k = 0; k < np; k++) need_h |= idx[k] == FIT_H, need_w |= idx[k] == FIT_W;
+    float dh = FIT_LM_DHW * fm_maxf(ha, v[FIT_W]), dw = FIT_LM_DHW * v[FIT_W];
+    if (need_h) profile_build(st, &st->ps_dh, v[FIT_H] + dh, v[FIT_W]);
+    if (need_w) profile_build(st, &st->ps_dw, v[FIT_H], v[FIT_W] + dw);
+    // d(local point)/d(parameter): translations -row k of D; rotations G l with G = (dD/da)^T D.
+    float D[9], G[3][9];
+    geom_rotation_xyz(v[FIT_RX], v[FIT_RY], v[FIT_RZ], D);
+    for (uint32_t a = 0; a < 3u; a++) {
+        float ang[3] = {v[FIT_RX], v[FIT_RY], v[FIT_RZ]}, Dp[9], Dm[9];
+        ang[a] += FIT_LM_DANGLE;
+        geom_rotation_xyz(ang[0], ang[1], ang[2], Dp);
+        ang[a] -= 2.0f * FIT_LM_DANGLE;
+        geom_rotation_xyz(ang[0], ang[1], ang[2], Dm);
+        for (uint32_t i = 0; i < 3u; i++)
+            for (uint32_t j = 0; j < 3u; j++) {
+                float g = 0.0f;
+                for (uint32_t k = 0; k < 3u; k++) g += (Dp[k * 3u + i] - Dm[k * 3u + i]) * D[k * 3u + j];
+                G[a][i * 3u + j] = g / (2.0f * FIT_LM_DANGLE);
+            }
+    }
+    const bins *bn = st->scan;
+    float half_len = 0.5f * v[FIT_LEN], half_a = 0.5f * v[FIT_A], cap = st->ls_cap;
+    float L2 = half_len > 0.0f ? 2.0f * half_len * half_len : 1.0f;
+    uint32_t stride = st->sub_n / (st->stage_sub ? st->stage_sub : 1u);
+    if (stride == 0u) stride = 1u;
+    for (uint32_t j = 0; j < st->fp_n; j += stride) {
+        uint32_t i = st->fp_idx[j];
+        float q[3] = {bn->x[i], bn->y[i], bn->z[i]}, l[3];
+        to_local(&ps, q, l);
+        if (fm_absf(l[0]) > half_len) continue;
+        float w1 = l[0] * (l[0] - half_len) / L2, w3 = l[0] * (l[0] + half_len) / L2;
+        float yc = w1 * v[FIT_C1Y] + w3 * v[FIT_C3Y], zc = w1 * v[FIT_C1Z] + w3 * v[FIT_C3Z];
+        float ly = l[1] - yc, lz = l[2] - zc;
+        if (fm_absf(ly) > half_a) continue;
+        float zl = hs * lz;
+        if (zl > foot_lo && zl < foot_hi) continue;
+        float cy, cz, d = profile_nearest(&st->ps, ly, lz, cap, &cy, &cz);
+        if (!(d < cap) || !(d > 0.0f)) continue; // capped (constant) or on the profile (no direction)
+        float gy = (ly - cy) / d, gz = (lz - cz) / d;
+        float w1d = (2.0f * l[0] - half_len) / L2, w3d = (2.0f * l[0] + half_len) / L2;
+        float ycd = w1d * v[FIT_C1Y] + w3d * v[FIT_C3Y], zcd = w1d * v[FIT_C1Z] + w3d * v[FIT_C3Z];
+        float J[FIT_PARAMS_MAX];
+        for (uint32_t k = 0; k < np; k++) {
+            uint32_t p = idx[k];
+            float dl[3] = {0.0f, 0.0f, 0.0f};
+            if (p <= FIT_TZ) {
+                for (uint32_t c = 0; c < 3u; c++) dl[c] = -D[(p - FIT_TX) * 3u + c];
+            } else if (p <= FIT_RZ) {
+                const float *g = G[p - FIT_RX];
+                for (uint32_t c = 0; c < 3u; c++) dl[c] = g[c * 3u] * l[0] + g[c * 3u + 1u] * l[1] + g[c * 3u + 2u] * l[2];
+            }
+            if (p <= FIT_RZ) {
+                J[k] = gy * (dl[1] - ycd * dl[0]) + gz * (dl[2] - zcd * dl[0]);
+            } else if (p == FIT_H || p == FIT_W) {
+                const fit_profile *pf = p == FIT_H ? &st->ps_dh : &st->ps_dw;
+                float ny, nz;
+                J[k] = (profile_nearest(pf, ly, lz, cap, &ny, &nz) - d) / (p == FIT_H ? dh : dw);
+            } else if (p == FIT_C1Y) {
+                J[k] = -gy * w1;
+            } else if (p == FIT_C1Z) {
+                J[k] = -gz * w1;
+            } else if (p == FIT_C3Y) {
+                J[k] = -gy * w3;
+            } else if (p == FIT_C3Z) {
+                J[k] = -gz * w3;
+            } else {
+                J[k] = 0.0f; // a, len: no derivative (fit_lm runs only without them)
+            }
+        }
+        for (uint32_t r = 0; r < np; r++) {
+            b[r] += J[r] * d;
+            for (uint32_t c = r; c < np; c++) A[r * np + c] += J[r] * J[c];
+        }
+    }
+    for (uint32_t r = 0; r < np; r++)
+        for (uint32_t c = 0; c < r; c++) A[r * np + c] = A[c * np + r];
     return CORE_OK;
 }
 

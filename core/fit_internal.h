@@ -28,6 +28,15 @@ core_err fit_evaluate(fit_state *st, const float v[FIT_PARAMS_MAX], uint32_t m, 
 // the profile of T(v), and how many there are (not counted as an evaluation; m is unused: the profile
 // alone is sampled). *ms < 0 when v is infeasible.
 core_err fit_footprint_ms(fit_state *st, const float v[FIT_PARAMS_MAX], uint32_t m, float *ms, uint32_t *count);
+// The Gauss-Newton normal equations of the footprint's least squares at v over the np parameters
+// idx[0..np-1] (pose moves, h, w, the bend offsets): A = sum J^T J (np x np, row-major), b = sum J^T r
+// over the points footprint_term's least squares uses below the cap (r the orthogonal distance; pose
+// and bend derivatives by the chain rule through the nearest profile point, h and w by forward
+// differences of the profile model). One pass over the footprint, counted as one evaluation. A, b
+// zero when v is infeasible. Returns CORE_OK.
+core_err fit_footprint_normal_eq(fit_state *st, const float v[FIT_PARAMS_MAX], uint32_t np,
+                                 const uint8_t idx[FIT_PARAMS_MAX], float A[FIT_PARAMS_MAX * FIT_PARAMS_MAX],
+                                 float b[FIT_PARAMS_MAX]);
 // Fills the evidence (fit_state.h) that the footprint holds a ridge, over the whole list (no evaluation counted).
 // Zones across, in units of the w parameter: base beyond FIT_ZONE_BASE, flanks between the other two.
 #define FIT_ZONE_BASE 1.1f
@@ -44,6 +53,12 @@ bool fit_frame_from(const float axis[3], const float normal[3], float R[9]);
 void fit_min_start(fit_state *st, uint32_t free_mask, float step_scale, float tol_scale);
 // One evaluation of the search. Returns 1 when converged, 0 to go on, a negative core_err on error.
 int fit_min_iterate(fit_state *st);
+
+// --- fit_lm.c: Levenberg-Marquardt for the surface-only stages ---
+// Sets mn->lm (and its progress counts) when the stage's free parameters all have derivatives.
+void fit_lm_start(fit_state *st);
+// One evaluation (a normal-equation pass or a trial step). 1 converged, 0 go on, negative core_err.
+int fit_lm_iterate(fit_state *st);
 
 // --- fit_init.c: scale of the scan, automatic and naive starts ---
 // Scale (spacing, extent, bbox) and the subset; always run by fit_begin.

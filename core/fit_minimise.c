@@ -36,6 +36,7 @@ void fit_min_start(fit_state *st, uint32_t free_mask, float step_scale, float to
     mn->dir = 1;
     mn->succeeded = false;
     mn->cost_valid = false;
+    fit_lm_start(st); // surface-only stages: Levenberg-Marquardt instead (fit_lm.c)
 }
 
 static bool converged(const fit_minimiser *mn) {
@@ -67,6 +68,7 @@ int fit_min_iterate(fit_state *st) {
         mn->cost_valid = true;
         return mn->free_mask == 0u ? 1 : 0;
     }
+    if (mn->lm) return fit_lm_iterate(st);
     if (mn->free_mask == 0u || converged(mn)) return 1;
     // Moves pinned at a bound need no evaluation: skip them (at most two per parameter).
     for (uint32_t tries = 0; tries < 2u * FIT_PARAM_COUNT + 2u; tries++) {

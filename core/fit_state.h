@@ -37,7 +37,28 @@ typedef struct fit_minimiser {
     bool cost_valid;
     uint8_t need[FIT_PARAMS_MAX];   // halvings from the start step to below the tolerance (progress)
     uint8_t halved[FIT_PARAMS_MAX]; // halvings done so far, at most need (progress: never decreases)
+    // Levenberg-Marquardt (fit_lm.c) of the surface-only stages instead of the pattern search.
+    bool lm;                        // this stage runs it
+    bool lm_have;                   // A, b hold the normal equations at v
+    uint32_t lm_np;                 // free parameters, in lm_idx
+    uint8_t lm_idx[FIT_PARAMS_MAX];
+    uint32_t lm_passes;             // normal-equation passes so far
+    float lm_lambda;                // damping (relative to diag(A))
+    float lm_A[FIT_PARAMS_MAX * FIT_PARAMS_MAX], lm_b[FIT_PARAMS_MAX];
 } fit_minimiser;
+
+// A probed profile polyline (y increasing) with its segments (vectors and inverse squared lengths)
+// and a uniform-in-y table of the segment under each of RIDGE_PROFILE_SAMPLES_MAX cells.
+typedef struct fit_profile {
+    bool valid;
+    float h, w;                 // the (h, w) it was built for
+    uint32_t n;                 // vertices
+    float y[RIDGE_PROFILE_SAMPLES_MAX], z[RIDGE_PROFILE_SAMPLES_MAX];
+    float ey[RIDGE_PROFILE_SAMPLES_MAX], ez[RIDGE_PROFILE_SAMPLES_MAX], il2[RIDGE_PROFILE_SAMPLES_MAX];
+    float lut_y0, lut_inv;      // cell of y: (y - lut_y0) * lut_inv
+    uint16_t lut[RIDGE_PROFILE_SAMPLES_MAX]; // last vertex at or left of each cell's start
+} fit_profile;
+_Static_assert(RIDGE_PROFILE_SAMPLES_MAX <= 65535u, "fit_profile.lut holds vertex indices in 16 bits");
 
 // Evidence that the footprint holds a ridge (fit_result.c's no-ridge decision).
 typedef struct fit_evidence {
@@ -94,13 +115,11 @@ typedef struct fit_state {
     fit_evidence evidence;       // of the last finalise (the no-ridge decision)
 
     // Profile model of the footprint residuals (fit_cost.c): the unit bump (h = w = 1, undilated,
-    // sampled once by fit_begin), and the probed profile of (ps_h, ps_w) built from it.
-    uint32_t unit_n, ps_n;
+    // sampled once by fit_begin), the probed profile of the current (h, w) built from it, and two
+    // more at h + dh and w + dw for the least squares' derivatives (fit_footprint_normal_eq).
+    uint32_t unit_n;
     float unit_y[RIDGE_PROFILE_SAMPLES_MAX], unit_z[RIDGE_PROFILE_SAMPLES_MAX];
-    bool ps_valid;
-    float ps_h, ps_w;
-    float ps_y[RIDGE_PROFILE_SAMPLES_MAX], ps_z[RIDGE_PROFILE_SAMPLES_MAX];
-    float ps_ey[RIDGE_PROFILE_SAMPLES_MAX], ps_ez[RIDGE_PROFILE_SAMPLES_MAX], ps_il2[RIDGE_PROFILE_SAMPLES_MAX];
+    fit_profile ps, ps_dh, ps_dw;
     float ls_cap;                // cap of the least-squares residuals (outliers): from noise and spacing
 
     // Initialisation scratch: binned profile.

@@ -1,0 +1,144 @@
+// Levenberg-Marquardt for the surface-only stages (AUTO's and D's refinement): the objective there is
+// a least squares (the footprint's orthogonal residuals to the profile), smooth enough near the
+// optimum for Gauss-Newton steps, which take a few passes where the coordinate pattern search needs
+// two evaluations per parameter per halving of its step (about 170 on a region scan). Each call is one
+// evaluation: a pass building the normal equations at v (fit_footprint_normal_eq), or the objective at
+// a trial step v + dv with (A + lambda diag A) dv = -b. A trial that lowers the objective is taken (and
+// lambda shrinks: closer to Gauss-Newton); one that does not grows lambda (towards a short gradient
+// step) and is retried from the same equations. Converged when a taken, lightly damped step moves every
+// parameter by less than its tolerance. When instead no step helps (refused at every damping, or
+// refused although shorter than the tolerances): the objective is rough there (points crossing the
+// foot band or the windows, outliers at the cap; laser scans with occlusion), and the pattern search
+// takes over from that point with steps of a few tolerances (fit_minimise.c) to finish the stage.
+// Bounds are kept by clamping.
+#include "fit_internal.h" // fit_lm_start, fit_lm_iterate, fit_footprint_normal_eq
+#include "fmath.h"        // fm_absf, fm_clampf, fm_maxf, fm_minf, fm_sqrtf
+
+// Parameters with derivatives (fit_footprint_normal_eq): the pose moves, h, w and the bend offsets.
+#define FIT_LM_MASK                                                                                      \
+    (FIT_MASK_POSE | FIT_MASK_HW | FIT_BIT(FIT_C1Y) | FIT_BIT(FIT_C1Z) | FIT_BIT(FIT_C3Y) | FIT_BIT(FIT_C3Z))
+// Normal-equation passes per stage (a stage normally converges in 3-6).
+#define FIT_LM_PASSES_MAX 24u
+// Passes the progress estimate counts as the Levenberg-Marquardt part of the stage.
+#define FIT_LM_PASSES_TYPICAL 6u
+// The pattern search's start steps when it takes over, in tolerances, and the halvings that takes.
+#define FIT_LM_POLISH_STEP 1.5f
+#define FIT_LM_POLISH_HALVINGS 1u
+#define FIT_LM_LAMBDA0 1e-3f
+#define FIT_LM_LAMBDA_MIN 1e-7f
+#define FIT_LM_LAMBDA_MAX 1e6f
+#define FIT_LM_LAMBDA_UP 8.0f
+#define FIT_LM_LAMBDA_DOWN 0.25f
+
+void fit_lm_start(fit_state *st) {
+    fit_minimiser *mn = &st->mn;
+    mn->lm = st->stage_surface && mn->free_mask != 0u && (mn->free_mask & ~(uint32_t)FIT_LM_MASK) == 0u;
+    mn->lm_have = false;
+    mn->lm_passes = 0;
+    mn->lm_lambda = FIT_LM_LAMBDA0;
+    if (!mn->lm) return;
+    for (uint32_t p = 0; p < FIT_PARAM_COUNT; p++)
+        mn->need[p] = FIT_LM_PASSES_TYPICAL + FIT_LM_POLISH_HALVINGS, mn->halved[p] = 0;
+}
+
+// Hands the stage to the pattern search at v (cost kept) with steps of FIT_LM_POLISH_STEP tolerances.
+// Returns 0 (go on).
+static int polish(fit_state *st) {
+    fit_minimiser *mn = &st->mn;
+    mn->lm = false;
+    for (uint32_t p = 0; p < FIT_PARAM_COUNT; p++) {
+        mn->step[p] = fm_minf(FIT_LM_POLISH_STEP * mn->tol[p], st->step_max[p]);
+        if (mn->halved[p] < FIT_LM_PASSES_TYPICAL) mn->halved[p] = FIT_LM_PASSES_TYPICAL; // progress: forward only
+    }
+    return 0;
+}
+
+// Solves (A + lambda diag(A)) x = -b by Cholesky (n <= FIT_PARAMS_MAX). A parameter the residuals do
+// not see (zero diagonal) gets x = 0. Returns false when the damped matrix is not positive definite.
+static bool damped_solve(const float *A, const float *b, uint32_t n, float lambda, float *x) {
+    float L[FIT_PARAMS_MAX * FIT_PARAMS_MAX];
+    float dmax = 0.0f;
+    for (uint32_t k = 0; k < n; k++) dmax = fm_maxf(dmax, A[k * n + k]);
+    if (!(dmax > 0.0f)) return false;
+    const float floor = 1e-9f * dmax;
+    for (uint32_t r = 0; r < n; r++) {
+        for (uint32_t c = 0; c <= r; c++) {
+            float s = A[r * n + c];
+            if (r == c) s += lambda * fm_maxf(A[r * n + r], floor) + floor;
+            for (uint32_t k = 0; k < c; k++) s -= L[r * n + k] * L[c * n + k];
+            if (r == c) {
+                if (!(s > 0.0f)) return false;
+                L[r * n + r] = fm_sqrtf(s);
+            } else {
+                L[r * n + c] = s / L[c * n + c];
+            }
+        }
+    }
+    float y[FIT_PARAMS_MAX];
+    for (uint32_t r = 0; r < n; r++) {
+        float s = -b[r];
+        for (uint32_t k = 0; k < r; k++) s -= L[r * n + k] * y[k];
+        y[r] = s / L[r * n + r];
+    }
+    for (uint32_t i = 0; i < n; i++) {
+        uint32_t r = n - 1u - i;
+        float s = y[r];
+        for (uint32_t k = r + 1u; k < n; k++) s -= L[k * n + r] * x[k];
+        x[r] = s / L[r * n + r];
+    }
+    return true;
+}
+
+int fit_lm_iterate(fit_state *st) {
+    fit_minimiser *mn = &st->mn;
+    if (!mn->lm_have) {
+        if (mn->lm_passes >= FIT_LM_PASSES_MAX) return polish(st);
+        uint32_t np = 0;
+        for (uint32_t p = 0; p < FIT_PARAM_COUNT; p++)
+            if (mn->free_mask & FIT_BIT(p)) mn->lm_idx[np++] = (uint8_t)p;
+        mn->lm_np = np;
+        if (np == 0u) return 1; // nothing free
+        core_err e = fit_footprint_normal_eq(st, mn->v, np, mn->lm_idx, mn->lm_A, mn->lm_b);
+        if (e != CORE_OK) return e;
+        mn->lm_have = true;
+        mn->lm_passes++;
+        for (uint32_t k = 0; k < np; k++) {
+            uint32_t p = mn->lm_idx[k];
+            if (mn->halved[p] < mn->need[p]) mn->halved[p]++;
+        }
+        return 0;
+    }
+    const uint32_t np = mn->lm_np;
+    float x[FIT_PARAMS_MAX];
+    // A singular system at this damping: damp harder (no evaluation spent; bounded by LAMBDA_MAX).
+    for (uint32_t tries = 0; !damped_solve(mn->lm_A, mn->lm_b, np, mn->lm_lambda, x); tries++) {
+        mn->lm_lambda *= FIT_LM_LAMBDA_UP;
+        if (mn->lm_lambda > FIT_LM_LAMBDA_MAX || tries > 32u) return polish(st);
+    }
+    float trial[FIT_PARAMS_MAX];
+    for (uint32_t p = 0; p < FIT_PARAMS_MAX; p++) trial[p] = mn->v[p];
+    bool small = true, moved = false;
+    for (uint32_t k = 0; k < np; k++) {
+        uint32_t p = mn->lm_idx[k];
+        trial[p] = fm_clampf(mn->v[p] + x[k], mn->lo[p], mn->hi[p]);
+        float dv = fm_absf(trial[p] - mn->v[p]);
+        small &= dv < mn->tol[p];
+        moved |= trial[p] != mn->v[p];
+    }
+    if (!moved) return polish(st); // pinned at the bounds
+    float c, M;
+    uint32_t buf;
+    core_err e = fit_evaluate(st, trial, st->stage_m, st->stage_sub, &c, &M, &buf);
+    if (e != CORE_OK) return e;
+    if (c < mn->cost) {
+        for (uint32_t p = 0; p < FIT_PARAMS_MAX; p++) mn->v[p] = trial[p];
+        mn->cost = c;
+        mn->M = M;
+        fit_accept_buffer(st, buf);
+        mn->lm_lambda = fm_maxf(mn->lm_lambda * FIT_LM_LAMBDA_DOWN, FIT_LM_LAMBDA_MIN);
+        mn->lm_have = false;
+        return (small && mn->lm_lambda < 1.0f) ? polish(st) : 0; // a heavily damped step is short, not converged
+    }
+    mn->lm_lambda *= FIT_LM_LAMBDA_UP;
+    return (small || mn->lm_lambda > FIT_LM_LAMBDA_MAX) ? polish(st) : 0;
+}
