@@ -1,5 +1,7 @@
 // Static bins: cell size from the point density, an in-place counting sort into cell order, and an
-// exact nearest-neighbour query that visits Chebyshev shells around the query's cell, clipped to the
+// exact nearest-neighbour query. On a flat (2.5D) grid it first scans the 2 x 2 columns nearest the
+// query as fixed windows and stops when the best distance's ball lies inside them; otherwise it
+// visits the cells meeting that ball, or Chebyshev shells around the query's cell, clipped to the
 // ball of the best distance so far, and stops as soon as no unvisited cell can hold anything closer.
 #include "bins.h"  // bins, bins_build, bins_nearest
 #include "check.h" // CORE_ASSERT
@@ -21,6 +23,13 @@
 // Relative rounding slack: cell boxes are treated as this much larger (times the coordinate
 // magnitude) so that float rounding in cell assignment can never prune a cell holding the nearest point.
 #define BINS_SLACK_REL 9.5367431640625e-7f // 2^-20
+// On a flat grid a query scans a fixed window of BINS_WINDOW points per run of its 2 x 2 block (two
+// cells along x, about 2 BINS_POINTS_PER_CELL points; a longer run adds a tail loop). A trip count
+// known at compile time keeps the loop exits predicted and lets the compiler vectorise the distances.
+#define BINS_WINDOW 8u
+// Marks a best point that lies in the windows, its index not looked up yet (never a point index:
+// n <= UINT32_MAX - 1, so indices stop at UINT32_MAX - 2).
+#define BINS_IN_WINDOW (UINT32_MAX - 1u)
 
 // Squared distance, written once so bins_nearest and bins_nearest_brute round identically.
 static inline float bins_d2(const bins *b, uint32_t i, float qx, float qy, float qz) {
@@ -178,6 +187,7 @@ core_err bins_build(bins *b, float *x, float *y, float *z, uint32_t n,
             t = z[i]; z[i] = z[j]; z[j] = t;
         }
     }
+    b->block = nz == 1u && nx >= 2u && ny >= 2u && n >= BINS_WINDOW ? 1u : 0u;
     return CORE_OK;
 }
 
@@ -217,6 +227,39 @@ static inline void bins_scan(const bins *b, uint32_t i0, uint32_t i1, float qx, 
     *best2 = bb;
     *bi = bj;
 }
+
+// Squared distances from q to the windows [a, a + BINS_WINDOW) and [c, c + BINS_WINDOW) into
+// d[0, 2 BINS_WINDOW), and their minimum. Straight loops of a fixed length over contiguous
+// coordinates: the compiler vectorises them (4 floats per instruction on SSE2), no branches.
+static inline float bins_windows(const bins *b, uint32_t a, uint32_t c, float qx, float qy, float qz,
+                                 float d[2u * BINS_WINDOW]) {
+    const float *xa = b->x + a, *ya = b->y + a, *za = b->z + a;
+    const float *xc = b->x + c, *yc = b->y + c, *zc = b->z + c;
+    for (uint32_t k = 0u; k < BINS_WINDOW; k++) {
+        const float dx = xa[k] - qx, dy = ya[k] - qy, dz = za[k] - qz;
+        d[k] = dx * dx + dy * dy + dz * dz;
+    }
+    for (uint32_t k = 0u; k < BINS_WINDOW; k++) {
+        const float dx = xc[k] - qx, dy = yc[k] - qy, dz = zc[k] - qz;
+        d[BINS_WINDOW + k] = dx * dx + dy * dy + dz * dz;
+    }
+    // Pairwise minima, halving the width each time (also vectorised).
+    float e[BINS_WINDOW];
+    for (uint32_t k = 0u; k < BINS_WINDOW; k++) e[k] = d[BINS_WINDOW + k] < d[k] ? d[BINS_WINDOW + k] : d[k];
+    float f[BINS_WINDOW / 2u];
+    for (uint32_t k = 0u; k < BINS_WINDOW / 2u; k++) f[k] = e[BINS_WINDOW / 2u + k] < e[k] ? e[BINS_WINDOW / 2u + k] : e[k];
+    const float g0 = fm_minf(f[0], f[1]), g1 = fm_minf(f[2], f[3]);
+    return fm_minf(g0, g1);
+}
+
+// Index of a window point at squared distance m (one exists: m came from d).
+static inline uint32_t bins_window_index(const float d[2u * BINS_WINDOW], float m, uint32_t a, uint32_t c) {
+    uint32_t j = 0u;
+    for (uint32_t k = 0u; k < 2u * BINS_WINDOW; k++) j = d[k] == m ? k : j;
+    return j < BINS_WINDOW ? a + j : c + (j - BINS_WINDOW);
+}
+
+_Static_assert(BINS_WINDOW == 8u, "bins_windows' last reduction step is written for 8-point windows");
 
 // Squared safe radius of point i: no other point is nearer to anything within it.
 static inline float bins_safe_r2(const bins *b, uint32_t i) {
@@ -385,11 +428,41 @@ float bins_nearest(const bins *b, float qx, float qy, float qz, float r_max, uin
     s.gx = (qx - b->lo[0]) * b->inv_cell[0];
     s.gy = (qy - b->lo[1]) * b->inv_cell[1];
     s.gz = (qz - b->lo[2]) * b->inv_cell[2];
+    // Rounding slack for this query: the grid's own plus a share of the query's magnitude.
+    s.qs = b->slack + (fm_absf(qx) + fm_absf(qy) + fm_absf(qz)) * BINS_SLACK_REL;
+    if (b->block) {
+        // A flat grid: the 2 x 2 columns nearest q (its own and the neighbours across its nearer
+        // faces), two runs of contiguous points scanned as fixed windows. Done when the ball of the
+        // best distance lies inside the block (q is at least half a cell inside each inner face).
+        const float tx = fm_minf(fm_maxf(s.gx - 0.5f, 0.0f), (float)(b->nx - 2u));
+        const float ty = fm_minf(fm_maxf(s.gy - 0.5f, 0.0f), (float)(b->ny - 2u));
+        const uint32_t fx = (uint32_t)tx, fy = (uint32_t)ty;
+        const uint32_t c0 = fy * b->nx + fx, c1 = c0 + b->nx, last = b->n - BINS_WINDOW;
+        const uint32_t *cs = b->cell_start;
+        const uint32_t a0 = cs[c0], e0 = cs[c0 + 2u], a1 = cs[c1], e1 = cs[c1 + 2u];
+        const uint32_t w0 = a0 < last ? a0 : last, w1 = a1 < last ? a1 : last;
+        float d[2u * BINS_WINDOW];
+        const float m = bins_windows(b, w0, w1, qx, qy, qz, d);
+        if (m < s.best2) {
+            s.best2 = m;
+            s.bi = BINS_IN_WINDOW;
+        }
+        if (e0 > w0 + BINS_WINDOW) bins_scan(b, w0 + BINS_WINDOW, e0, qx, qy, qz, &s.best2, &s.bi);
+        if (e1 > w1 + BINS_WINDOW) bins_scan(b, w1 + BINS_WINDOW, e1, qx, qy, qz, &s.best2, &s.bi);
+        const float rx = fm_minf(fx > 0u ? s.gx - (float)fx : BINS_INF, fx + 2u < b->nx ? (float)(fx + 2u) - s.gx : BINS_INF);
+        const float ry = fm_minf(fy > 0u ? s.gy - (float)fy : BINS_INF, fy + 2u < b->ny ? (float)(fy + 2u) - s.gy : BINS_INF);
+        const float room = fm_minf(rx * b->cell[0], ry * b->cell[1]) - s.qs;
+        const bool inside = room > 0.0f && s.best2 <= room * room;
+        if (inside && !hint) return s.bi == BINS_NO_HINT ? (capped ? r_max : fm_sqrtf(s.best2)) : fm_sqrtf(s.best2);
+        if (s.bi == BINS_IN_WINDOW) s.bi = bins_window_index(d, s.best2, w0, w1);
+        if (inside) {
+            if (s.bi != BINS_NO_HINT) *hint = s.bi;
+            return s.bi == BINS_NO_HINT ? (capped ? r_max : fm_sqrtf(s.best2)) : fm_sqrtf(s.best2);
+        }
+    }
     s.cx = (int32_t)bins_axis_index(s.gx, b->nx);
     s.cy = (int32_t)bins_axis_index(s.gy, b->ny);
     s.cz = (int32_t)bins_axis_index(s.gz, b->nz);
-    // Rounding slack for this query: the grid's own plus a share of the query's magnitude.
-    s.qs = b->slack + (fm_absf(qx) + fm_absf(qy) + fm_absf(qz)) * BINS_SLACK_REL;
     // The query's own cell next: usually it holds the nearest point or one close to it.
     const uint32_t own = ((uint32_t)s.cz * b->ny + (uint32_t)s.cy) * b->nx + (uint32_t)s.cx;
     bins_scan_cell(b, &s, own);

@@ -23,6 +23,8 @@ typedef struct bins {
     float cell[3];         // cell edge along each axis: a cube, except a flat set's single thin layer
     float inv_cell[3];
     float slack;           // rounding margin added to cell boxes so pruning never drops the nearest point
+    uint32_t block;        // 1: flat along z (one layer), >= 2 cells along x and y, n >= 8: queries
+                           // take the 2 x 2 block path of bins_nearest; 0: the general search only
     const uint8_t *safe;   // per-point safe radii in safe_unit steps (bins_attach_safe), or NULL
     float safe_unit;
 } bins;
@@ -81,7 +83,11 @@ core_err bins_build_cloud(bins *b, cloud *c, bins_storage *s, uint8_t *safe);
 // first upper bound (the paper's reuse between nearby p); out, the index of the nearest point found
 // (unchanged when the result is capped). A hint >= n (stale) is ignored; a far one only costs time.
 // A NaN or infinite query coordinate returns NaN. b must have been built (CORE_ASSERT).
-// Cost: with safe radii, a hint within its point's safe radius ends the query at once; otherwise the
+// Cost: with safe radii, a hint within its point's safe radius ends the query at once. Otherwise, on
+// a flat grid (b->block: a 2.5D scan), the 2 x 2 columns nearest q are scanned as two fixed windows
+// of 8 points (straight vectorisable loops, no data-dependent branch), and the query ends when the
+// ball of the best distance lies inside them (q is at least half a cell inside their inner faces):
+// near the surface that is nearly always. Else (and on any other grid) the general search: the
 // query's own cell, then (its best point not safe) the cells meeting the ball of that distance; an
 // empty own cell starts Chebyshev shells of cells around it, clipped to the ball of the best so far,
 // stopping when the next shell is farther than that distance.

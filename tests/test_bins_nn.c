@@ -3,7 +3,8 @@
 // all coincident, lines, planes, a thin 2.5D 0.5 mm grid) and for queries near and 1 m away; warm
 // starts (good, bad, stale hints) and capped queries equal their definitions; bins_build rejects bad
 // input and keeps every point exactly once; all of it again with safe radii attached (the shortcut),
-// whose radii are checked against a double brute force.
+// whose radii are checked against a double brute force; the flat grids' 2 x 2 block path at its
+// edges (overflowing windows, shifted windows, queries on faces and far off the surface).
 // Method: seeded point sets; every query compared bit-for-bit with bins_nearest_brute (same float
 // formula) and, within float rounding, with an independent brute force in double written here.
 #include <stdint.h>  // uint32_t
@@ -310,6 +311,47 @@ static void few_cells_allowed(void) {
     CHECK(check_queries_around(n, 500, lo, hi) == 0);
 }
 
+static void flat_block_path(void) {
+    // The 2 x 2 block path of flat grids (B.block): dense patches whose runs overflow the 8-point
+    // windows (tails), windows shifted at the end of the array, queries exactly on cell faces and
+    // block faces, high above the surface (the ball leaves the block: general search), and the
+    // smallest flat set that takes the path (8 points).
+    rng_seed(11);
+    uint32_t n = 0;
+    for (int i = 0; i < 40; i++) // a sparse 1 mm grid over 40 x 30 mm, z within 0.5 mm
+        for (int j = 0; j < 30; j++) {
+            px[n] = (float)i; py[n] = (float)j; pz[n] = rng_range(0, 0.5);
+            n++;
+        }
+    for (int k = 0; k < 600; k++) { // two dense patches: dozens of points per column
+        px[n] = rng_range(10, 12); py[n] = rng_range(10, 12); pz[n] = rng_range(0, 0.5);
+        n++;
+        px[n] = rng_range(38, 39); py[n] = rng_range(28, 29); pz[n] = rng_range(0, 0.5);
+        n++;
+    }
+    CHECK(build(n, 0.0f) == CORE_OK);
+    CHECK(B.block == 1 && B.nz == 1);
+    CHECK(check_permutation(n) == 0);
+    int bad = 0;
+    for (int i = 0; i <= 4 * (int)B.nx; i++) // on every cell face and half-way, across rows
+        for (int j = 0; j < 6; j++) {
+            float x = B.lo[0] + 0.25f * (float)i * B.cell[0] - 0.5f, y = B.lo[1] + (float)j * 6.0f;
+            bad += check_query(n, x, y, 0.25f);
+            bad += check_query(n, x, (float)j * B.cell[1] + B.lo[1], 3.0f);
+        }
+    double lo[3] = {-3, -3, -2}, hi[3] = {43, 33, 3};
+    bad += check_queries_around(n, 3000, lo, hi);
+    double plo[3] = {9.5, 9.5, -0.5}, phi[3] = {12.5, 12.5, 1}; // inside the dense patch
+    bad += check_queries_around(n, 1000, plo, phi);
+    double elo[3] = {37, 27, -0.5}, ehi[3] = {40, 30, 1}; // the patch at the end of the array
+    bad += check_queries_around(n, 1000, elo, ehi);
+    CHECK(bad == 0);
+    for (uint32_t i = 0; i < 8; i++) { px[i] = (float)(i % 4); py[i] = (float)(i / 4) * 3.0f; pz[i] = 0.1f * (float)i; }
+    CHECK(build(8, 0.0f) == CORE_OK);
+    double slo[3] = {-2, -2, -2}, shi[3] = {6, 6, 2};
+    CHECK(check_queries_around(8, 1000, slo, shi) == 0);
+}
+
 static void build_errors(void) {
     for (int i = 0; i < 10; i++) { px[i] = (float)i; py[i] = 0; pz[i] = 0; }
     CHECK(bins_build(&B, px, py, pz, 0, store.cell_start, store.cursor, BINS_CELLS_MAX, 0) == CORE_ERR_EMPTY);
@@ -352,7 +394,7 @@ static void safe_radii_attach_errors(void) {
 // Each case runs twice: plain, then with safe radii attached (the shortcut paths must stay exact).
 #define CASES(X) X(random_volume) X(clustered_volume) X(grid_with_duplicates) X(points_on_cell_borders) \
     X(single_point) X(all_coincident) X(line_and_plane) X(thin_grid_2p5d) X(queries_one_metre_away)   \
-    X(few_cells_allowed)
+    X(few_cells_allowed) X(flat_block_path)
 #define SAFE_VARIANT(c) static void c##_safe(void) { with_safe = 1; c(); with_safe = 0; }
 CASES(SAFE_VARIANT)
 #define RUN_PLAIN(c) RUN(c);
