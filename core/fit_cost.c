@@ -127,7 +127,7 @@ static void profile_build(const fit_state *st, fit_profile *pf, float h, float w
 // The profile of the current (h, w) in st->ps.
 static void profile_scale(fit_state *st, float h, float w) { profile_build(st, &st->ps, h, w); }
 
-static float segment_d2(const fit_profile *pf, uint32_t k, float y, float z) {
+static inline float segment_d2(const fit_profile *pf, uint32_t k, float y, float z) {
     float qy = y - pf->y[k], qz = z - pf->z[k];
     float ey = pf->ey[k], ez = pf->ez[k];
     float f = fm_clampf((qy * ey + qz * ez) * pf->il2[k], 0.0f, 1.0f);
@@ -140,7 +140,7 @@ static float segment_d2(const fit_profile *pf, uint32_t k, float y, float z) {
 // outwards on both sides that stops once a segment's nearer end is farther across than the best
 // distance so far (or the cap): exact below the cap, usually a few segments. Bounded by n.
 // *near_y, *near_z: the nearest point (when the distance is below the cap).
-static float profile_nearest(const fit_profile *pf, float y, float z, float cap, float *near_y, float *near_z) {
+static inline float profile_nearest(const fit_profile *pf, float y, float z, float cap, float *near_y, float *near_z) {
     uint32_t n = pf->n;
     const float *py = pf->y, *pz = pf->z;
     *near_y = y, *near_z = 0.0f;
@@ -187,7 +187,7 @@ static float profile_nearest(const fit_profile *pf, float y, float z, float cap,
     return fm_sqrtf(best2);
 }
 
-static float profile_distance(const fit_state *st, float y, float z, float cap) {
+static inline float profile_distance(const fit_state *st, float y, float z, float cap) {
     float ny, nz;
     return profile_nearest(&st->ps, y, z, cap, &ny, &nz);
 }
@@ -307,8 +307,14 @@ static core_err template_for(fit_state *st, const float v[FIT_PARAMS_MAX], uint3
     uint32_t use = st->tcur ^ 1u;
     ridge_shape s;
     fit_shape_of(st, v, &s);
+    // A move of the bend (or of m) keeps the cross-section: the sampler then reuses the dilated profile
+    // of the current sample (or of the buffer's own last one; it checks the cross-section matches).
+    const ridge_template *prof = &st->tmpl[use];
+    const float *kc = st->tkey[st->tcur];
+    if (st->tkey_valid[st->tcur] && kc[FIT_H] == v[FIT_H] && kc[FIT_W] == v[FIT_W] && kc[FIT_A] == v[FIT_A])
+        prof = &st->tmpl[st->tcur];
     st->tkey_valid[use] = false;
-    core_err e = ridge_sample(&s, m, &st->tmpl[use]);
+    core_err e = ridge_sample_with_profile(&s, m, prof, &st->tmpl[use]);
     if (e != CORE_OK) return e;
     st->tkey_valid[use] = true;
     st->tkey_m[use] = m;

@@ -6,6 +6,7 @@
 #include "ridge.h"  // ridge_sample, ridge_shape, ridge_template
 #include "spline.h" // spline_basis, spline_greville
 #include "fmath.h"  // fm_sqrtf, fm_isfinite, fm_absf
+#include <stddef.h> // NULL
 
 // Simpson steps of the trajectory arclength table (a quadratic's speed is smooth: 64 steps keep
 // the equal-arclength rows within ~1e-6 of the length of each other).
@@ -288,7 +289,19 @@ static core_err shape_check(const ridge_shape *s) {
 // Points in row k of `rows` over m: rows differ by at most one point, spread evenly.
 static uint32_t row_start(uint32_t k, uint32_t m, uint32_t rows) { return k * m / rows; }
 
+// Whether prof holds the (dilated) profile polyline of s's cross-section.
+static int profile_reusable(const ridge_shape *s, const ridge_template *prof) {
+    if (!prof || s->probe == RIDGE_PROBE_SURFACE || !(s->tip_r > 0.0f)) return 0;
+    if (prof->prof_n < 2u || prof->prof_n > RIDGE_PROFILE_SAMPLES_MAX) return 0;
+    return prof->prof_probe == s->probe && prof->prof_key[0] == s->h && prof->prof_key[1] == s->w &&
+           prof->prof_key[2] == s->a && prof->prof_key[3] == s->tip_r;
+}
+
 core_err ridge_sample(const ridge_shape *s, uint32_t m, ridge_template *t) {
+    return ridge_sample_with_profile(s, m, NULL, t);
+}
+
+core_err ridge_sample_with_profile(const ridge_shape *s, uint32_t m, const ridge_template *prof, ridge_template *t) {
     if (!s || !t || m == 0u) return CORE_ERR_ARG;
     core_err e = shape_check(s);
     if (e != CORE_OK) return e;
@@ -298,10 +311,26 @@ core_err ridge_sample(const ridge_shape *s, uint32_t m, ridge_template *t) {
     if (e != CORE_OK) return e;
 
     profile_line pl;
-    profile_line_init(&pl, s);
-    profile_polyline(&pl, t, t->weight);
-    pl.exact = 1;
-    if (s->probe != RIDGE_PROBE_SURFACE && s->tip_r > 0.0f) {
+    const int reuse = profile_reusable(s, prof);
+    // t's own key stays only when its profile is the one reused; else it is void until this succeeds
+    // (tip_r -1 matches no shape).
+    if (!(reuse && prof == t)) t->prof_key[3] = -1.0f;
+    if (reuse) {
+        // The envelope polyline of the same cross-section: copied (nothing to do when prof is t).
+        if (prof != t) {
+            for (uint32_t j = 0u; j < prof->prof_n; j++) {
+                t->prof_y[j] = prof->prof_y[j];
+                t->prof_z[j] = prof->prof_z[j];
+            }
+            t->prof_n = prof->prof_n;
+        }
+        pl.exact = 0;
+    } else {
+        profile_line_init(&pl, s);
+        profile_polyline(&pl, t, t->weight);
+        pl.exact = 1;
+    }
+    if (!reuse && s->probe != RIDGE_PROBE_SURFACE && s->tip_r > 0.0f) {
         // The envelope goes through the x/y scratch (free until the samples are written) then back.
         uint32_t n_env = 0u;
         e = ridge_profile_dilate(t->prof_y, t->prof_z, t->prof_n, s->tip_r, s->probe == RIDGE_PROBE_VERTICAL,
@@ -379,5 +408,7 @@ core_err ridge_sample(const ridge_shape *s, uint32_t m, ridge_template *t) {
     t->prof_len = prof_len;
     t->traj_len = traj_len;
     t->rows = rows;
+    t->prof_key[0] = s->h, t->prof_key[1] = s->w, t->prof_key[2] = s->a, t->prof_key[3] = s->tip_r;
+    t->prof_probe = s->probe;
     return CORE_OK;
 }

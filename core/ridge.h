@@ -56,6 +56,8 @@ typedef struct ridge_template {
     uint32_t prof_n;                     // dense polyline of the swept (possibly dilated) profile
     float prof_y[RIDGE_PROFILE_SAMPLES_MAX];
     float prof_z[RIDGE_PROFILE_SAMPLES_MAX];
+    float prof_key[4];                   // h, w, a, tip_r the profile was made for (ridge_sample_with_profile)
+    ridge_probe prof_probe;
 } ridge_template;
 
 // Samples T(shape) into exactly m points by area: `rows` rows at equal trajectory arclength, each
@@ -71,6 +73,14 @@ typedef struct ridge_template {
 // @retval CORE_ERR_CAPACITY  m > TEMPLATE_POINTS_MAX
 // On an error *t is left unspecified (partly overwritten): resample before using it.
 core_err ridge_sample(const ridge_shape *s, uint32_t m, ridge_template *t);
+
+// ridge_sample, taking the profile polyline from `prof` (a template ridge_sample or this function
+// filled successfully) when the probe is dilated and prof was made for the same h, w, a, tip_r and
+// probe: only the trajectory differs (a bend), so the dense polyline and its ball envelope, most of
+// a small sample's cost, are not rebuilt. Otherwise (prof NULL, another cross-section, the surface
+// probe, whose samples go back to the curve itself) exactly ridge_sample. The result is the same
+// either way. prof may be t itself. Same return values as ridge_sample.
+core_err ridge_sample_with_profile(const ridge_shape *s, uint32_t m, const ridge_template *prof, ridge_template *t);
 
 // Measures, on the template's surface profile (before any tip dilation), the crest height above the
 // base (signed: negative for a groove) and the full width at half that height, as the contract defines.
@@ -100,7 +110,7 @@ void ridge_profile_controls(float h, float w, float a, float cy[RIDGE_PROFILE_CP
 // Evaluated at the y of each vertex's offset point (vertex + r * normal), so flanks stay dense;
 // offset points that fold back (concave parts tighter than the ball) are dropped. The first and last
 // output vertices are at py[0] and py[n-1]. minus_r != 0 subtracts r (the vertical probe).
-// Cost O(n log n) (an exact upper envelope of the vertices' circles plus each segment's offset line
+// Cost about O(n) (an exact upper envelope of the vertices' circles plus each segment's offset line
 // over the few outputs it covers), whatever r; about 4 KB of stack.
 // @retval CORE_OK
 // @retval CORE_ERR_ARG       NULL, n < 2, r < 0, y decreasing somewhere, out_max < n

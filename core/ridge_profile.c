@@ -148,8 +148,8 @@ core_err ridge_measure(const ridge_shape *s, float *h_out, float *w_out) {
 // and the later one wins to the right of the crossing (pseudo-lines). Their upper envelope is then
 // built like a convex hull, in one pass over the vertices with a stack (each vertex pushed and popped
 // at most once), and read at the sorted output abscissae with one forward cursor. Each segment's offset
-// line covers an interval of width ey, so it is scattered onto the few outputs inside it. O(n log n)
-// instead of O(n * vertices within r).
+// line covers an interval of width ey, so it is scattered onto the few outputs inside it (found by a
+// cursor that moves little from one segment to the next). About O(n) instead of O(n * vertices within r).
 
 // The vertex i's semicircle at y; -FLT_MAX outside its reach [py_i - r, py_i + r] (tested as written,
 // so a y rounded onto the reach's end counts as inside).
@@ -228,17 +228,6 @@ static void vertex_envelope(const float *py, const float *pz, uint32_t n, float 
     }
 }
 
-// First index o with oy[o] >= y (n if none), by bisection (oy increasing).
-static uint32_t lower_bound(const float *oy, uint32_t n, float y) {
-    uint32_t lo = 0u, hi = n;
-    while (lo < hi) { // halves each pass: at most 32 passes
-        uint32_t mid = lo + (hi - lo) / 2u;
-        if (oy[mid] < y) lo = mid + 1u;
-        else hi = mid;
-    }
-    return lo;
-}
-
 // Upward unit normal of segment j (false for a vertical or empty one: its top is a vertex term).
 static bool segment_normal(const float *py, const float *pz, uint32_t j, float *ny, float *nz) {
     float ey = py[j + 1u] - py[j], ez = pz[j + 1u] - pz[j];
@@ -283,12 +272,15 @@ core_err ridge_profile_dilate(const float *py, const float *pz, uint32_t n, floa
     vertex_envelope(py, pz, n, r, oy, oz, k, stk, brk);
     oz[0] = fm_maxf(oz[0], pz[0] + r);
     oz[k - 1u] = fm_maxf(oz[k - 1u], pz[n - 1u] + r);
+    uint32_t o0 = 0u; // first output at or right of the segment's offset start: moves little between segments
     for (uint32_t j = 0u; j + 1u < n; j++) {
         float ny, nz;
         if (!segment_normal(py, pz, j, &ny, &nz)) continue;
         float ey = py[j + 1u] - py[j], ez = pz[j + 1u] - pz[j];
         float ya = py[j] + r * ny, yb = py[j + 1u] + r * ny;
-        for (uint32_t o = lower_bound(oy, k, ya); o < k && oy[o] <= yb; o++)
+        for (uint32_t s = 0u; s < k && o0 > 0u && oy[o0 - 1u] >= ya; s++) o0--;
+        for (uint32_t s = 0u; s < k && o0 < k && oy[o0] < ya; s++) o0++;
+        for (uint32_t o = o0; o < k && oy[o] <= yb; o++)
             oz[o] = fm_maxf(oz[o], pz[j] + r * nz + (oy[o] - ya) / ey * ez);
     }
     for (uint32_t o = 0u; o < k; o++) oz[o] -= sub;

@@ -8,7 +8,8 @@
 // direction equals the rotated 8-parameter one; a bent trajectory's rows are perpendicular to it;
 // the ball envelope equals the analytic offset of a semicircle and a brute-force envelope of the
 // reference curve, equals a brute-force max over the vertices and segments of any polyline (folds,
-// walls, gaps), is >= profile + r, vertical mode is envelope - r; bad arguments give their codes;
+// walls, gaps), is >= profile + r, vertical mode is envelope - r; sampling with a reused profile equals
+// sampling afresh; bad arguments give their codes;
 // M(T, S) is invariant under a common rigid motion (with core/bins + core/dist); sampling time.
 #include <math.h>           // sqrt, fabs
 #include <stdlib.h>         // rand
@@ -557,6 +558,41 @@ static void bad_arguments(void) {
     CHECK(ridge_profile_dilate(py, pz, 3, 0.5f, 0, oy, oz, 3, &no) == CORE_OK && no == 3);
 }
 
+// ridge_sample_with_profile gives exactly ridge_sample's template: reusing a bent shape's profile from a
+// straight sample of the same cross-section (also in place, prof == t), and ignoring a profile made for
+// another h or for the surface probe. A profile reused from the wrong cross-section would move points.
+static ridge_template T3;
+static void sample_with_profile_equals_sample(void) {
+    ridge_shape straight, bent;
+    ridge_shape_straight(&straight, 2.0f, 2.7f, 9.0f, 30.0f);
+    straight.probe = RIDGE_PROBE_VERTICAL;
+    straight.tip_r = 0.5f;
+    bent = straight;
+    bent.c1[1] = 0.4f, bent.c1[2] = -0.3f, bent.c3[2] = 0.5f;
+    CHECK(ridge_sample(&straight, 130, &T1) == CORE_OK);
+    CHECK(ridge_sample(&bent, 1300, &T2) == CORE_OK);
+    CHECK(ridge_sample_with_profile(&bent, 1300, &T1, &T3) == CORE_OK);
+    CHECK(T3.m == T2.m && T3.prof_n == T2.prof_n);
+    CHECK(memcmp(T3.x, T2.x, T2.m * sizeof(float)) == 0 && memcmp(T3.y, T2.y, T2.m * sizeof(float)) == 0 &&
+          memcmp(T3.z, T2.z, T2.m * sizeof(float)) == 0 && memcmp(T3.weight, T2.weight, T2.m * sizeof(float)) == 0);
+    CHECK(T3.area == T2.area && T3.prof_len == T2.prof_len);
+    // In place: T1 resampled as the bent shape from its own profile.
+    CHECK(ridge_sample_with_profile(&bent, 1300, &T1, &T1) == CORE_OK);
+    CHECK(memcmp(T1.x, T2.x, T2.m * sizeof(float)) == 0 && memcmp(T1.z, T2.z, T2.m * sizeof(float)) == 0);
+    // Another h: the profile of T1 (h = 2) must not be used for h = 1.
+    ridge_shape other = bent;
+    other.h = 1.0f;
+    CHECK(ridge_sample(&other, 500, &T2) == CORE_OK);
+    CHECK(ridge_sample_with_profile(&other, 500, &T1, &T3) == CORE_OK);
+    CHECK(memcmp(T3.z, T2.z, T2.m * sizeof(float)) == 0 && T3.prof_z[T3.prof_n / 2] == T2.prof_z[T2.prof_n / 2]);
+    // Surface probe: samples go back to the curve; same as ridge_sample whatever prof holds.
+    other.probe = RIDGE_PROBE_SURFACE;
+    CHECK(ridge_sample(&other, 500, &T2) == CORE_OK);
+    CHECK(ridge_sample_with_profile(&other, 500, &T1, &T3) == CORE_OK);
+    CHECK(memcmp(T3.z, T2.z, T2.m * sizeof(float)) == 0);
+    CHECK(ridge_sample_with_profile(NULL, 500, &T1, &T3) == CORE_ERR_ARG);
+}
+
 // M(T(p), S) under a common rigid motion of template and scan: the congruence the fit relies on.
 static float scan_x[20000], scan_y[20000], scan_z[20000];
 static float tx_[TEMPLATE_POINTS_MAX], ty_[TEMPLATE_POINTS_MAX], tz_[TEMPLATE_POINTS_MAX];
@@ -615,6 +651,7 @@ int main(void) {
     RUN(dilation_semicircle_analytic);
     RUN(dilated_template_matches_brute_envelope);
     RUN(dilation_equals_brute_force_any_polyline);
+    RUN(sample_with_profile_equals_sample);
     RUN(bad_arguments);
     RUN(m_invariant_under_rigid_motion);
     CHECK_EXIT();
