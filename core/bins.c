@@ -476,23 +476,75 @@ float bins_nearest(const bins *b, float qx, float qy, float qz, float r_max, uin
     return fm_sqrtf(s.best2);
 }
 
+// Squared distance from q to the nearest of the BINS_WINDOW points from a (vectorised like bins_windows).
+static inline float bins_window_min(const bins *b, uint32_t a, float qx, float qy, float qz) {
+    const float *xa = b->x + a, *ya = b->y + a, *za = b->z + a;
+    float d[BINS_WINDOW];
+    for (uint32_t k = 0u; k < BINS_WINDOW; k++) {
+        const float dx = xa[k] - qx, dy = ya[k] - qy, dz = za[k] - qz;
+        d[k] = dx * dx + dy * dy + dz * dz;
+    }
+    float f[BINS_WINDOW / 2u];
+    for (uint32_t k = 0u; k < BINS_WINDOW / 2u; k++) f[k] = d[BINS_WINDOW / 2u + k] < d[k] ? d[BINS_WINDOW / 2u + k] : d[k];
+    return fm_minf(fm_minf(f[0], f[1]), fm_minf(f[2], f[3]));
+}
+
+// Safe radius in steps for a nearest-other distance d (quantised down, and shrunk by 2^-12 more,
+// so a float comparison near the edge stays on the safe side).
+static inline uint8_t bins_safe_steps(float d, float cell) {
+    const float steps = 0.5f * d * (255.0f / cell * (1.0f - 2.44140625e-4f));
+    return steps >= 255.0f ? (uint8_t)255u : (uint8_t)(steps > 0.0f ? (uint32_t)steps : 0u);
+}
+
+// Safe radii on a flat grid (b->block), cell by cell: each point's nearest other point among the
+// 3 x 3 columns around its own (three runs of contiguous points, scanned in windows), capped at the
+// distance every point outside them keeps: one cell, less the rounding slack on both points. A capped
+// radius is smaller than the truth, never larger, and the cap only bites on points with no
+// neighbour within a cell.
+static void bins_safe_flat(bins *b, uint8_t *safe) {
+    const uint32_t nx = b->nx, ny = b->ny, last = b->n - BINS_WINDOW, *cs = b->cell_start;
+    const float cell = fm_minf(b->cell[0], b->cell[1]), cap = cell - 4.0f * b->slack;
+    const float cap2 = cap > 0.0f ? cap * cap : 0.0f;
+    for (uint32_t cy = 0u; cy < ny; cy++) {
+        const uint32_t y0 = cy > 0u ? cy - 1u : 0u, y1 = cy + 1u < ny ? cy + 1u : ny - 1u;
+        for (uint32_t cx = 0u; cx < nx; cx++) {
+            const uint32_t c = cy * nx + cx;
+            const uint32_t x0 = cx > 0u ? cx - 1u : 0u, x1 = cx + 1u < nx ? cx + 1u : nx - 1u;
+            for (uint32_t i = cs[c]; i < cs[c + 1u]; i++) {
+                // The nearest *other* point: hide point i at infinity while it is the query.
+                const float qx = b->x[i], qy = b->y[i], qz = b->z[i];
+                b->x[i] = BINS_INF;
+                float best2 = cap2;
+                for (uint32_t ry = y0; ry <= y1; ry++) {
+                    const uint32_t a = cs[ry * nx + x0], e = cs[ry * nx + x1 + 1u];
+                    for (uint32_t w = a; w < e; w += BINS_WINDOW)
+                        best2 = fm_minf(best2, bins_window_min(b, w < last ? w : last, qx, qy, qz));
+                }
+                b->x[i] = qx;
+                safe[i] = bins_safe_steps(fm_sqrtf(best2), cell);
+            }
+        }
+    }
+}
+
 core_err bins_attach_safe(bins *b, uint8_t *safe) {
     if (!b || !safe || !b->cell_start || b->n == 0u) return CORE_ERR_ARG;
     b->safe = 0; // the queries below must not use a half-filled table
     const float cell = fm_minf(b->cell[0], fm_minf(b->cell[1], b->cell[2]));
-    // Quantised down, and shrunk by 2^-12 more, so a float comparison near the edge stays on the safe side.
-    const float to_steps = 255.0f / cell * (1.0f - 2.44140625e-4f);
-    uint32_t hint = BINS_NO_HINT;
-    for (uint32_t i = 0u; i < b->n; i++) {
-        // The nearest *other* point: hide point i at infinity for its own query (its cell range is
-        // fixed, so the grid is unaffected), capped at two cells since radii stop at one.
-        const float xi = b->x[i];
-        b->x[i] = BINS_INF;
-        float d = bins_nearest(b, xi, b->y[i], b->z[i], 2.0f * cell, &hint);
-        b->x[i] = xi;
-        float steps = 0.5f * d * to_steps;
-        safe[i] = steps >= 255.0f ? (uint8_t)255u : (uint8_t)(steps > 0.0f ? (uint32_t)steps : 0u);
-        hint = i; // the next point in cell order is usually beside this one
+    if (b->block) {
+        bins_safe_flat(b, safe);
+    } else {
+        uint32_t hint = BINS_NO_HINT;
+        for (uint32_t i = 0u; i < b->n; i++) {
+            // The nearest *other* point: hide point i at infinity for its own query (its cell range is
+            // fixed, so the grid is unaffected), capped at two cells since radii stop at one.
+            const float xi = b->x[i];
+            b->x[i] = BINS_INF;
+            const float d = bins_nearest(b, xi, b->y[i], b->z[i], 2.0f * cell, &hint);
+            b->x[i] = xi;
+            safe[i] = bins_safe_steps(d, cell);
+            hint = i; // the next point in cell order is usually beside this one
+        }
     }
     b->safe = safe;
     b->safe_unit = cell / 255.0f;

@@ -43,9 +43,11 @@ static double brute_double(uint32_t n, float qx, float qy, float qz) {
     return sqrt(best);
 }
 
-// Safe radii must be no more than half the distance from each point to its nearest other point.
+// Safe radii must be no more than half the distance from each point to its nearest other point, and
+// (to be of use) no less than that, up to two quantisation steps, wherever that distance is under a cell.
 static int check_safe_radii(uint32_t n) {
-    int bad = 0;
+    int bad = 0, loose = 0;
+    const double cell = 255.0 * B.safe_unit;
     for (uint32_t i = 0; i < n && B.safe; i++) {
         double best = INFINITY;
         for (uint32_t j = 0; j < n; j++) {
@@ -55,8 +57,10 @@ static int check_safe_radii(uint32_t n) {
             if (d < best) best = d;
         }
         if ((double)B.safe[i] * B.safe_unit > 0.5 * best) bad++;
+        if (best < 0.99 * cell && ((double)B.safe[i] + 2.0) * B.safe_unit < 0.5 * best) loose++;
     }
-    return bad;
+    if (loose) printf("  %d safe radii looser than half the nearest distance\n", loose);
+    return bad + loose;
 }
 
 static int build_with(uint32_t n, float cell, uint32_t cells_max) {
