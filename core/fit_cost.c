@@ -109,6 +109,12 @@ static void profile_build(const fit_state *st, fit_profile *pf, float h, float w
         pf->ey[k] = ey, pf->ez[k] = ez;
         pf->il2[k] = L2 > 0.0f ? 1.0f / L2 : 0.0f;
     }
+    // Flat ends (the base beside the bump): the runs of vertices at exactly the end vertices' heights.
+    uint32_t lo = 0, hi = n ? n - 1u : 0u;
+    while (lo + 1u < n && pf->z[lo + 1u] == pf->z[0]) lo++;
+    while (hi > 0u && pf->z[hi - 1u] == pf->z[n - 1u]) hi--;
+    pf->flat_lo = n ? pf->y[lo] : 0.0f;
+    pf->flat_hi = n ? pf->y[hi] : 0.0f;
     // Cell table: lut[c] = the last vertex (at most n - 2) at or left of cell c's start.
     const uint32_t cells = RIDGE_PROFILE_SAMPLES_MAX;
     float span = n >= 2u ? pf->y[n - 1u] - pf->y[0] : 0.0f;
@@ -138,13 +144,29 @@ static inline float segment_d2(const fit_profile *pf, uint32_t k, float y, float
 // Orthogonal distance in the local (y, z) plane from (y, z) to the profile polyline *pf (flat
 // continuation beyond its ends), at most cap: the segment under y (from the cell table), then a walk
 // outwards on both sides that stops once a segment's nearer end is farther across than the best
-// distance so far (or the cap): exact below the cap, usually a few segments. Bounded by n.
+// distance so far (or the cap): exact below the cap, usually a few segments (none over the flat base).
+// Bounded by n.
 // *near_y, *near_z: the nearest point (when the distance is below the cap).
 static inline float profile_nearest(const fit_profile *pf, float y, float z, float cap, float *near_y, float *near_z) {
     uint32_t n = pf->n;
     const float *py = pf->y, *pz = pf->z;
     *near_y = y, *near_z = 0.0f;
     if (n < 2u) return fm_minf(fm_absf(z), cap);
+    // Over a flat end and nearer to it than to the rest (which lies beyond flat_lo / flat_hi across):
+    // the distance to the flat line, with no search (most of the footprint is base).
+    if (y <= pf->flat_lo) {
+        float d = fm_absf(z - pz[0]);
+        if (pf->flat_lo - y >= d) {
+            *near_z = pz[0];
+            return fm_minf(d, cap);
+        }
+    } else if (y >= pf->flat_hi) {
+        float d = fm_absf(z - pz[n - 1u]);
+        if (y - pf->flat_hi >= d) {
+            *near_z = pz[n - 1u];
+            return fm_minf(d, cap);
+        }
+    }
     float best2 = cap * cap;
     uint32_t kb = UINT32_MAX;  // nearest segment (UINT32_MAX: an end's flat continuation or the cap)
     uint32_t right, left; // first segment to try on each side (left: UINT32_MAX for none)
@@ -262,6 +284,11 @@ static float footprint_term(fit_state *st, const pose *ps, const float v[FIT_PAR
     const bins *b = st->scan;
     float half_len = 0.5f * v[FIT_LEN], half_a = 0.5f * v[FIT_A];
     float L2 = half_len > 0.0f ? 2.0f * half_len * half_len : 1.0f; // (len^2)/2
+    // Trajectory offset at x: w1(x) c1 + w3(x) c3 with w1 = x (x - len/2) / L2, w3 = x (x + len/2) / L2,
+    // i.e. (q2 x + q1) x per coordinate.
+    float iL2 = 1.0f / L2;
+    float qy2 = (v[FIT_C1Y] + v[FIT_C3Y]) * iL2, qy1 = half_len * (v[FIT_C3Y] - v[FIT_C1Y]) * iL2;
+    float qz2 = (v[FIT_C1Z] + v[FIT_C3Z]) * iL2, qz1 = half_len * (v[FIT_C3Z] - v[FIT_C1Z]) * iL2;
     uint32_t stride = st->sub_n / (nsub ? nsub : 1u);
     if (stride == 0u) stride = 1u;
     float sum = 0.0f;
@@ -272,8 +299,7 @@ static float footprint_term(fit_state *st, const pose *ps, const float v[FIT_PAR
         to_local(ps, q, l);
         if (fm_absf(l[0]) > half_len) continue;
         // Trajectory offset at l[0]: the quadratic through the ends' offsets and the origin.
-        float w1 = l[0] * (l[0] - half_len) / L2, w3 = l[0] * (l[0] + half_len) / L2;
-        float yc = w1 * v[FIT_C1Y] + w3 * v[FIT_C3Y], zc = w1 * v[FIT_C1Z] + w3 * v[FIT_C3Z];
+        float yc = (qy2 * l[0] + qy1) * l[0], zc = (qz2 * l[0] + qz1) * l[0];
         float ly = l[1] - yc;
         if (fm_absf(ly) > half_a) continue;
         float zl = hs * (l[2] - zc);

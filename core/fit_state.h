@@ -56,6 +56,7 @@ typedef struct fit_profile {
     float y[RIDGE_PROFILE_SAMPLES_MAX], z[RIDGE_PROFILE_SAMPLES_MAX];
     float ey[RIDGE_PROFILE_SAMPLES_MAX], ez[RIDGE_PROFILE_SAMPLES_MAX], il2[RIDGE_PROFILE_SAMPLES_MAX];
     float lut_y0, lut_inv;      // cell of y: (y - lut_y0) * lut_inv
+    float flat_lo, flat_hi;     // the polyline is flat at z[0] for y <= flat_lo, at z[n-1] for y >= flat_hi
     uint16_t lut[RIDGE_PROFILE_SAMPLES_MAX]; // last vertex at or left of each cell's start
 } fit_profile;
 _Static_assert(RIDGE_PROFILE_SAMPLES_MAX <= 65535u, "fit_profile.lut holds vertex indices in 16 bits");
