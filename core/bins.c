@@ -18,6 +18,13 @@
 #define BINS_GROW_STEPS_MAX 400u
 // Bisection steps for the cube root of the volume rule (interval shrinks 2^-40).
 #define BINS_CBRT_STEPS 40u
+// Keeps the rare general search out of bins_nearest's block path (GCC, Clang would inline the single
+// call and spill the block path's registers); other compilers only lose that layout.
+#if defined(__GNUC__)
+#define BINS_OUT_OF_LINE __attribute__((noinline, cold))
+#else
+#define BINS_OUT_OF_LINE
+#endif
 // +infinity without <math.h>.
 #define BINS_INF __builtin_inff()
 // Relative rounding slack: cell boxes are treated as this much larger (times the coordinate
@@ -228,35 +235,40 @@ static inline void bins_scan(const bins *b, uint32_t i0, uint32_t i1, float qx, 
     *bi = bj;
 }
 
-// Squared distances from q to the windows [a, a + BINS_WINDOW) and [c, c + BINS_WINDOW) into
-// d[0, 2 BINS_WINDOW), and their minimum. Straight loops of a fixed length over contiguous
-// coordinates: the compiler vectorises them (4 floats per instruction on SSE2), no branches.
-static inline float bins_windows(const bins *b, uint32_t a, uint32_t c, float qx, float qy, float qz,
-                                 float d[2u * BINS_WINDOW]) {
+// The squared distances of one query to its two windows, and the pairwise minima that reduce them:
+// e[k] = min(d[k], d[k + 8]), f[k] = min(e[k], e[k + 4]); kept so the winner is found in three steps.
+typedef struct bins_win {
+    float d[2u * BINS_WINDOW];
+    float e[BINS_WINDOW];
+    float f[BINS_WINDOW / 2u];
+} bins_win;
+
+// Squared distances from q to the windows [a, a + BINS_WINDOW) and [c, c + BINS_WINDOW) into w,
+// and their minimum. Straight loops of a fixed length over contiguous coordinates: the compiler
+// vectorises them (4 floats per instruction on SSE2), no branches.
+static inline float bins_windows(const bins *b, uint32_t a, uint32_t c, float qx, float qy, float qz, bins_win *w) {
     const float *xa = b->x + a, *ya = b->y + a, *za = b->z + a;
     const float *xc = b->x + c, *yc = b->y + c, *zc = b->z + c;
     for (uint32_t k = 0u; k < BINS_WINDOW; k++) {
         const float dx = xa[k] - qx, dy = ya[k] - qy, dz = za[k] - qz;
-        d[k] = dx * dx + dy * dy + dz * dz;
+        w->d[k] = dx * dx + dy * dy + dz * dz;
     }
     for (uint32_t k = 0u; k < BINS_WINDOW; k++) {
         const float dx = xc[k] - qx, dy = yc[k] - qy, dz = zc[k] - qz;
-        d[BINS_WINDOW + k] = dx * dx + dy * dy + dz * dz;
+        w->d[BINS_WINDOW + k] = dx * dx + dy * dy + dz * dz;
     }
-    // Pairwise minima, halving the width each time (also vectorised).
-    float e[BINS_WINDOW];
-    for (uint32_t k = 0u; k < BINS_WINDOW; k++) e[k] = d[BINS_WINDOW + k] < d[k] ? d[BINS_WINDOW + k] : d[k];
-    float f[BINS_WINDOW / 2u];
-    for (uint32_t k = 0u; k < BINS_WINDOW / 2u; k++) f[k] = e[BINS_WINDOW / 2u + k] < e[k] ? e[BINS_WINDOW / 2u + k] : e[k];
-    const float g0 = fm_minf(f[0], f[1]), g1 = fm_minf(f[2], f[3]);
-    return fm_minf(g0, g1);
+    for (uint32_t k = 0u; k < BINS_WINDOW; k++) w->e[k] = w->d[BINS_WINDOW + k] < w->d[k] ? w->d[BINS_WINDOW + k] : w->d[k];
+    for (uint32_t k = 0u; k < BINS_WINDOW / 2u; k++)
+        w->f[k] = w->e[BINS_WINDOW / 2u + k] < w->e[k] ? w->e[BINS_WINDOW / 2u + k] : w->e[k];
+    return fm_minf(fm_minf(w->f[0], w->f[1]), fm_minf(w->f[2], w->f[3]));
 }
 
-// Index of a window point at squared distance m (one exists: m came from d).
-static inline uint32_t bins_window_index(const float d[2u * BINS_WINDOW], float m, uint32_t a, uint32_t c) {
-    uint32_t j = 0u;
-    for (uint32_t k = 0u; k < 2u * BINS_WINDOW; k++) j = d[k] == m ? k : j;
-    return j < BINS_WINDOW ? a + j : c + (j - BINS_WINDOW);
+// Index of a window point at squared distance m (m came from w: some f, e and d equal it), back
+// down the reduction: the f lane, then which half of e, then which window of d.
+static inline uint32_t bins_window_index(const bins_win *w, float m, uint32_t a, uint32_t c) {
+    uint32_t k = w->f[0] == m ? 0u : (w->f[1] == m ? 1u : (w->f[2] == m ? 2u : 3u));
+    k = w->e[k] == m ? k : k + BINS_WINDOW / 2u;
+    return w->d[k] == m ? a + k : c + k;
 }
 
 _Static_assert(BINS_WINDOW == 8u, "bins_windows' last reduction step is written for 8-point windows");
@@ -407,6 +419,26 @@ static void bins_shells(const bins *b, bins_q *s, int32_t r_first) {
     s->bi = bi;
 }
 
+// |v| in two instructions (max(v, -v)); NaN never reaches it.
+static inline float bins_abs(float v) { return fm_maxf(v, -v); }
+
+// The general search, from the best point so far in s (if any): the query's own cell, then (its best
+// point not safe) the cells meeting the ball of the best distance, or Chebyshev shells when nothing
+// is known yet.
+BINS_OUT_OF_LINE static void bins_search(const bins *b, bins_q *s) {
+    s->cx = (int32_t)bins_axis_index(s->gx, b->nx);
+    s->cy = (int32_t)bins_axis_index(s->gy, b->ny);
+    s->cz = (int32_t)bins_axis_index(s->gz, b->nz);
+    // The query's own cell first: usually it holds the nearest point or one close to it.
+    const uint32_t own = ((uint32_t)s->cz * b->ny + (uint32_t)s->cy) * b->nx + (uint32_t)s->cx;
+    bins_scan_cell(b, s, own);
+    if (s->best2 < BINS_INF) {
+        if (!(b->safe && s->bi != BINS_NO_HINT && s->best2 <= bins_safe_r2(b, s->bi))) bins_sweep_ball(b, s, own);
+    } else {
+        bins_shells(b, s, 1);
+    }
+}
+
 float bins_nearest(const bins *b, float qx, float qy, float qz, float r_max, uint32_t *hint) {
     CORE_ASSERT(b != 0 && b->n > 0u && b->cell_start != 0);
     const float nonfinite = (qx - qx) + (qy - qy) + (qz - qz); // 0, or NaN if any coordinate is not finite
@@ -429,48 +461,37 @@ float bins_nearest(const bins *b, float qx, float qy, float qz, float r_max, uin
     s.gy = (qy - b->lo[1]) * b->inv_cell[1];
     s.gz = (qz - b->lo[2]) * b->inv_cell[2];
     // Rounding slack for this query: the grid's own plus a share of the query's magnitude.
-    s.qs = b->slack + (fm_absf(qx) + fm_absf(qy) + fm_absf(qz)) * BINS_SLACK_REL;
+    s.qs = b->slack + (bins_abs(qx) + bins_abs(qy) + bins_abs(qz)) * BINS_SLACK_REL;
+    bool done = false;
     if (b->block) {
         // A flat grid: the 2 x 2 columns nearest q (its own and the neighbours across its nearer
         // faces), two runs of contiguous points scanned as fixed windows. Done when the ball of the
         // best distance lies inside the block (q is at least half a cell inside each inner face).
-        const float tx = fm_minf(fm_maxf(s.gx - 0.5f, 0.0f), (float)(b->nx - 2u));
-        const float ty = fm_minf(fm_maxf(s.gy - 0.5f, 0.0f), (float)(b->ny - 2u));
-        const uint32_t fx = (uint32_t)tx, fy = (uint32_t)ty;
-        const uint32_t c0 = fy * b->nx + fx, c1 = c0 + b->nx, last = b->n - BINS_WINDOW;
+        const int32_t nx = (int32_t)b->nx, ny = (int32_t)b->ny;
+        const float tx = fm_minf(fm_maxf(s.gx - 0.5f, 0.0f), (float)(nx - 2));
+        const float ty = fm_minf(fm_maxf(s.gy - 0.5f, 0.0f), (float)(ny - 2));
+        const int32_t fx = (int32_t)tx, fy = (int32_t)ty;
+        const uint32_t c0 = (uint32_t)(fy * nx + fx), c1 = c0 + (uint32_t)nx, last = b->n - BINS_WINDOW;
         const uint32_t *cs = b->cell_start;
         const uint32_t a0 = cs[c0], e0 = cs[c0 + 2u], a1 = cs[c1], e1 = cs[c1 + 2u];
         const uint32_t w0 = a0 < last ? a0 : last, w1 = a1 < last ? a1 : last;
-        float d[2u * BINS_WINDOW];
-        const float m = bins_windows(b, w0, w1, qx, qy, qz, d);
+        bins_win win;
+        const float m = bins_windows(b, w0, w1, qx, qy, qz, &win);
         if (m < s.best2) {
             s.best2 = m;
             s.bi = BINS_IN_WINDOW;
         }
         if (e0 > w0 + BINS_WINDOW) bins_scan(b, w0 + BINS_WINDOW, e0, qx, qy, qz, &s.best2, &s.bi);
         if (e1 > w1 + BINS_WINDOW) bins_scan(b, w1 + BINS_WINDOW, e1, qx, qy, qz, &s.best2, &s.bi);
-        const float rx = fm_minf(fx > 0u ? s.gx - (float)fx : BINS_INF, fx + 2u < b->nx ? (float)(fx + 2u) - s.gx : BINS_INF);
-        const float ry = fm_minf(fy > 0u ? s.gy - (float)fy : BINS_INF, fy + 2u < b->ny ? (float)(fy + 2u) - s.gy : BINS_INF);
+        // Room to the block's faces in cells; a face on the grid's edge has nothing beyond it.
+        const float fxf = (float)fx, fyf = (float)fy;
+        const float rx = fm_minf(fx > 0 ? s.gx - fxf : BINS_INF, fx + 2 < nx ? fxf + 2.0f - s.gx : BINS_INF);
+        const float ry = fm_minf(fy > 0 ? s.gy - fyf : BINS_INF, fy + 2 < ny ? fyf + 2.0f - s.gy : BINS_INF);
         const float room = fm_minf(rx * b->cell[0], ry * b->cell[1]) - s.qs;
-        const bool inside = room > 0.0f && s.best2 <= room * room;
-        if (inside && !hint) return s.bi == BINS_NO_HINT ? (capped ? r_max : fm_sqrtf(s.best2)) : fm_sqrtf(s.best2);
-        if (s.bi == BINS_IN_WINDOW) s.bi = bins_window_index(d, s.best2, w0, w1);
-        if (inside) {
-            if (s.bi != BINS_NO_HINT) *hint = s.bi;
-            return s.bi == BINS_NO_HINT ? (capped ? r_max : fm_sqrtf(s.best2)) : fm_sqrtf(s.best2);
-        }
+        done = room > 0.0f && s.best2 <= room * room;
+        if (s.bi == BINS_IN_WINDOW && (hint || !done)) s.bi = bins_window_index(&win, s.best2, w0, w1);
     }
-    s.cx = (int32_t)bins_axis_index(s.gx, b->nx);
-    s.cy = (int32_t)bins_axis_index(s.gy, b->ny);
-    s.cz = (int32_t)bins_axis_index(s.gz, b->nz);
-    // The query's own cell next: usually it holds the nearest point or one close to it.
-    const uint32_t own = ((uint32_t)s.cz * b->ny + (uint32_t)s.cy) * b->nx + (uint32_t)s.cx;
-    bins_scan_cell(b, &s, own);
-    if (s.best2 < BINS_INF) {
-        if (!(b->safe && s.bi != BINS_NO_HINT && s.best2 <= bins_safe_r2(b, s.bi))) bins_sweep_ball(b, &s, own);
-    } else {
-        bins_shells(b, &s, 1);
-    }
+    if (!done) bins_search(b, &s);
     if (s.bi == BINS_NO_HINT) return capped ? r_max : fm_sqrtf(s.best2);
     if (hint) *hint = s.bi;
     return fm_sqrtf(s.best2);
