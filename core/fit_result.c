@@ -50,26 +50,6 @@ static core_err fp_ms_at(fit_state *st, const float v[FIT_PARAMS_MAX], uint32_t 
     return fit_footprint_ms(st, v, m, out, &count);
 }
 
-// Mean squared capped distance of T(v) with m points (one evaluation).
-static core_err rms2_at(fit_state *st, const float v[FIT_PARAMS_MAX], uint32_t m, float *out) {
-    float c, M;
-    uint32_t buf;
-    core_err e = fit_evaluate(st, v, m, 0u, &c, &M, &buf);
-    if (e != CORE_OK) return e;
-    if (!(c < FIT_COST_INFEASIBLE)) {
-        *out = -1.0f;
-        return CORE_OK;
-    }
-    uint32_t mt = st->tmpl[buf].m < m ? st->tmpl[buf].m : m;
-    float s = 0.0f;
-    for (uint32_t i = 0; i < mt; i++) {
-        float d = bins_nearest(st->scan, st->wx[i], st->wy[i], st->wz[i], st->r_max, &st->hints[i]);
-        s += d * d;
-    }
-    *out = mt ? s / (float)mt : -1.0f;
-    return CORE_OK;
-}
-
 // Returns -1 when the curvature is not positive at 5% or 10% steps (undetermined).
 static float sigma_of(fit_state *st, float v[FIT_PARAMS_MAX], uint32_t p, float R0, float n_eff, core_err *e) {
     float x0 = v[p];
@@ -123,8 +103,10 @@ core_err fit_finalise(fit_state *st) {
     for (uint32_t p = 0; p < FIT_PARAMS_MAX; p++) v[p] = p <= FIT_RZ ? 0.0f : st->best_intr[p];
     uint32_t m = st->m_full;
     for (uint32_t i = 0; i < TEMPLATE_POINTS_MAX; i++) st->hints[i] = BINS_NO_HINT;
-    float R0;
-    core_err e = rms2_at(st, v, m, &R0);
+    // T(v) with the full template, transformed into wx, wy, wz (one evaluation) for the measures below.
+    float c0, M0;
+    uint32_t buf0;
+    core_err e = fit_evaluate(st, v, m, 0u, &c0, &M0, &buf0);
     if (e != CORE_OK) return e;
     uint32_t buf = st->tcur;
     for (uint32_t k = 0; k < 2u; k++)
@@ -170,7 +152,7 @@ core_err fit_finalise(fit_state *st) {
     core_err se = fit_footprint_ms(st, v, m, &F0, &fp_count);
     if (se != CORE_OK) return se;
     float n_eff = (float)(fp_count ? fp_count : 1u);
-    R0 = F0 > 0.0f ? F0 : 0.0f;
+    float R0 = F0 > 0.0f ? F0 : 0.0f;
     float sh = sigma_of(st, v, FIT_H, R0, n_eff, &se);
     bool h_determined = se == CORE_OK && sh >= 0.0f;
     r->h_sigma = h_determined ? sh * (v[FIT_H] != 0.0f ? fm_absf(hm / v[FIT_H]) : 1.0f) : fm_absf(hm);
