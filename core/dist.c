@@ -60,11 +60,42 @@ static void dist_select(float *a, uint32_t n, uint32_t k) {
     }
 }
 
+// The plain mean (no weights, no trimming: the fit's and the benchmark's case), without the general
+// loop's per-point tests: the same blocks and the same operations with every weight 1 (w d == d,
+// block weights are exact small integers), so the results are bit-identical to the general loop's.
+static core_err dist_plain(const bins *scan, const dist_query *q, dist_stats *out) {
+    const uint32_t m = q->m;
+    uint32_t *hints = q->hints;
+    ksum sw = {0.0f, 0.0f}, swd = {0.0f, 0.0f}, swd2 = {0.0f, 0.0f};
+    float H = 0.0f;
+    for (uint32_t i0 = 0u; i0 < m; i0 += DIST_BLOCK) {
+        const uint32_t i1 = m - i0 > DIST_BLOCK ? i0 + DIST_BLOCK : m;
+        float bwd = 0.0f, bwd2 = 0.0f;
+        for (uint32_t i = i0; i < i1; i++) {
+            const float d = bins_nearest(scan, q->x[i], q->y[i], q->z[i], q->r_max, hints ? &hints[i] : 0);
+            if (d != d) return CORE_ERR_NAN; // a template coordinate was not finite
+            H = fm_maxf(H, d);
+            bwd += d;
+            bwd2 += d * d;
+        }
+        ksum_add(&sw, (float)(i1 - i0));
+        ksum_add(&swd, bwd);
+        ksum_add(&swd2, bwd2);
+    }
+    out->m = m;
+    out->H = H;
+    out->M = swd.s / sw.s;
+    out->rms = fm_sqrtf(swd2.s / sw.s);
+    out->M_trim = out->M;
+    return CORE_OK;
+}
+
 core_err dist_template_to_scan(const bins *scan, const dist_query *q, dist_stats *out) {
     if (!scan || !q || !out || !q->x || !q->y || !q->z) return CORE_ERR_ARG;
     if (!(q->trim >= 0.0f && q->trim < 1.0f)) return CORE_ERR_ARG;
     if (q->trim > 0.0f && !q->scratch) return CORE_ERR_ARG;
     if (q->m == 0u || scan->n == 0u || !scan->cell_start) return CORE_ERR_EMPTY;
+    if (!q->weight && !(q->trim > 0.0f)) return dist_plain(scan, q, out);
     const uint32_t m = q->m;
     const float *w = q->weight;
     const bool trimming = q->trim > 0.0f;

@@ -134,6 +134,34 @@ static void plain_and_weighted(void) {
     CHECK(fabs(ew.M - e.M) > 1e-4); // the weighted case really is a different number
 }
 
+static void plain_equals_unit_weights(void) {
+    // The plain mean has a loop of its own: it must equal the general loop with every weight 1 bit
+    // for bit (same blocks, same operations), warm-started or not, for a template size that ends in
+    // a partial block, and report a non-finite template point as CORE_ERR_NAN.
+    make_scan();
+    const uint32_t m = 1001;
+    make_template(m, 0.6);
+    static float ones[TM];
+    for (uint32_t i = 0; i < m; i++) ones[i] = 1.0f;
+    dist_stats a, b;
+    dist_query q = {tx, ty, tz, NULL, m, INFINITY, NULL, 0.0f, NULL};
+    CHECK(dist_template_to_scan(&S, &q, &a) == CORE_OK);
+    q.weight = ones;
+    CHECK(dist_template_to_scan(&S, &q, &b) == CORE_OK);
+    CHECK(a.M == b.M && a.H == b.H && a.rms == b.rms && a.M_trim == b.M_trim && a.m == b.m);
+    for (uint32_t i = 0; i < m; i++) hints[i] = BINS_NO_HINT;
+    q.weight = NULL;
+    q.hints = hints;
+    CHECK(dist_template_to_scan(&S, &q, &b) == CORE_OK); // cold hints, then warm
+    CHECK(dist_template_to_scan(&S, &q, &b) == CORE_OK);
+    CHECK(a.M == b.M && a.H == b.H && a.rms == b.rms);
+    reference(m, INFINITY);
+    expect e = expected(m, NULL, 0.0f);
+    check_stats(&a, &e, m);
+    tx[500] = NAN;
+    CHECK(dist_template_to_scan(&S, &q, &b) == CORE_ERR_NAN);
+}
+
 static void trimmed(void) {
     make_scan();
     make_template(TM, 0.6);
@@ -258,6 +286,7 @@ static void errors(void) {
 
 int main(void) {
     RUN(plain_and_weighted);
+    RUN(plain_equals_unit_weights);
     RUN(trimmed);
     RUN(trimmed_ties);
     RUN(capped_and_warm);
