@@ -1,6 +1,7 @@
 // Benchmark of the core nearest-neighbour engine (core/bins.c through core/dist.c) against brute force
-// and Debian's nanoflann (k-d tree, L2_Simple, leaf 10, knnSearch k = 1), on the sizes the product
-// meets: a region of n ~ 2,300 points and a whole scan of n ~ 26,000 (0.5 mm grid over 130 x 50 mm with
+// and Debian's nanoflann (k-d tree, L2_Simple, leaf 10, knnSearch k = 1; timed over the SoA arrays and
+// over interleaved xyz, the faster reported), on the sizes the product meets: a region of n ~ 2,300
+// points and a whole scan of n ~ 26,000 (0.5 mm grid over 130 x 50 mm with
 // three longitudinal ridges 2 mm high, 2.7 mm FWHM, 10 um noise, fixed seed). The query set is a
 // template of m = 1300 points on a ridge (core/ridge.h's ridge_sample when core/ridge.c is built in,
 // with -DHAVE_RIDGE, otherwise a ridge-shaped patch made here) moved through a sequence of small pose
@@ -62,6 +63,16 @@ struct soa_adaptor {
     template <class B> bool kdtree_get_bbox(B &) const { return false; }
 };
 typedef nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<float, soa_adaptor>, soa_adaptor, 3, uint32_t> kdtree;
+// The same over interleaved x, y, z (one point's coordinates in one cache line): nanoflann's usual
+// point-cloud layout. The bench times both and reports the faster, so the layout cannot handicap it.
+struct aos_adaptor {
+    const float *p;
+    size_t n;
+    size_t kdtree_get_point_count() const { return n; }
+    float kdtree_get_pt(size_t i, size_t d) const { return p[3 * i + d]; }
+    template <class B> bool kdtree_get_bbox(B &) const { return false; }
+};
+typedef nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<float, aos_adaptor>, aos_adaptor, 3, uint32_t> kdtree_aos;
 
 static cloud scan_cloud, region_cloud;
 static bins_storage scan_store, region_store;
@@ -119,6 +130,7 @@ static pts template_posed(const pts &loc, int k, const float origin[3]) {
 
 struct result {
     double cold, warm, plain, nano, brute; // ns per query (plain: cold without the safe radii)
+    double nano_soa, nano_aos;              // nanoflann over the SoA arrays and over interleaved xyz; nano: the faster
     double build_bins, build_safe, build_nano; // ns per build
     uint32_t n, m, mismatches, nx, ny, nz;
     float cell;
@@ -166,6 +178,11 @@ static result run_size(const char *label, cloud *c, bins_storage *st, uint8_t *s
     r.build_nano = (double)tn / build_reps;
     kdtree tree(3, ad, nanoflann::KDTreeSingleIndexAdaptorParams(10));
     tree.buildIndex();
+    std::vector<float> xyz(3 * (size_t)n);
+    for (uint32_t i = 0; i < n; i++) xyz[3 * i] = c->x[i], xyz[3 * i + 1] = c->y[i], xyz[3 * i + 2] = c->z[i];
+    aos_adaptor ad_aos{xyz.data(), n};
+    kdtree_aos tree_aos(3, ad_aos, nanoflann::KDTreeSingleIndexAdaptorParams(10));
+    tree_aos.buildIndex();
 
     const int poses = 64;
     std::vector<pts> P;
@@ -186,6 +203,8 @@ static result run_size(const char *label, cloud *c, bins_storage *st, uint8_t *s
             float d2;
             tree.knnSearch(q, 1, &idx, &d2);
             r.mismatches += (cold != want) + (warm != want) + (std::sqrt(d2) != want);
+            tree_aos.knnSearch(q, 1, &idx, &d2);
+            r.mismatches += std::sqrt(d2) != want;
         }
 
     // Timed: passes over the pose walk. Each figure is total / (evaluations * m).
@@ -196,13 +215,16 @@ static result run_size(const char *label, cloud *c, bins_storage *st, uint8_t *s
         if (dist_template_to_scan(&b, &dq, &ds) != CORE_OK) std::exit(1);
         sink = sink + ds.M;
     };
-    auto eval_nano = [&](int k) {
+    auto eval_nano = [&](int k, bool aos) {
         float sum = 0.0f, H = 0.0f;
         for (uint32_t i = 0; i < m; i++) {
             float q[3] = {P[k].x[i], P[k].y[i], P[k].z[i]};
             uint32_t idx;
             float d2;
-            tree.knnSearch(q, 1, &idx, &d2);
+            if (aos)
+                tree_aos.knnSearch(q, 1, &idx, &d2);
+            else
+                tree.knnSearch(q, 1, &idx, &d2);
             float d = std::sqrt(d2);
             sum += d;
             H = H > d ? H : d;
@@ -214,28 +236,32 @@ static result run_size(const char *label, cloud *c, bins_storage *st, uint8_t *s
     // total / (evaluations * m).
     for (int k = 0; k < poses; k++) eval_engine(k, hints.data()); // hints from the walk itself
     const int rounds = 9;
-    r.cold = r.warm = r.plain = r.nano = 1e300;
+    r.cold = r.warm = r.plain = r.nano = r.nano_soa = r.nano_aos = 1e300;
     for (int rd = 0; rd < rounds; rd++) {
-        uint64_t tc = 0, tw = 0, tnf = 0, tp = 0;
+        uint64_t tc = 0, tw = 0, tnf = 0, tna = 0, tp = 0;
         for (int k = 0; k < poses; k++) {
             uint64_t t0 = now_ns();
             eval_engine(k, nullptr);
             uint64_t t1 = now_ns();
             eval_engine(k, hints.data());
             uint64_t t2 = now_ns();
-            eval_nano(k);
+            eval_nano(k, false);
             uint64_t t3 = now_ns();
             const uint8_t *safe_table = b.safe;
             b.safe = nullptr;
             eval_engine(k, nullptr);
             b.safe = safe_table;
             uint64_t t4 = now_ns();
-            tc += t1 - t0, tw += t2 - t1, tnf += t3 - t2, tp += t4 - t3;
+            eval_nano(k, true);
+            uint64_t t5 = now_ns();
+            tc += t1 - t0, tw += t2 - t1, tnf += t3 - t2, tp += t4 - t3, tna += t5 - t4;
         }
         const double per = (double)poses * m;
         r.cold = std::fmin(r.cold, (double)tc / per);
         r.warm = std::fmin(r.warm, (double)tw / per);
-        r.nano = std::fmin(r.nano, (double)tnf / per);
+        r.nano_soa = std::fmin(r.nano_soa, (double)tnf / per);
+        r.nano_aos = std::fmin(r.nano_aos, (double)tna / per);
+        r.nano = std::fmin(r.nano_soa, r.nano_aos);
         r.plain = std::fmin(r.plain, (double)tp / per);
     }
     uint64_t t0;
@@ -255,6 +281,8 @@ static void report(const char *what, const result &r) {
                 "nanoflann/engine %.1fx (warm %.1fx), brute/engine %.0fx (warm %.0fx); %s\n",
                 what, r.n, r.m, r.cold, r.warm, r.nano, r.brute, r.nano / r.cold, r.nano / r.warm,
                 r.brute / r.cold, r.brute / r.warm, r.mismatches ? "MISMATCH" : "exact");
+    std::printf("nn %s n=%u: nanoflann (leaf 10, L2_Simple, k = 1) over x, y, z arrays %.0f ns/query, over interleaved xyz %.0f: "
+                "the faster is the figure above\n", what, r.n, r.nano_soa, r.nano_aos);
     std::printf("nn %s n=%u: without safe radii (bins only): %.0f ns/query, nanoflann/engine %.1fx\n", what, r.n,
                 r.plain, r.nano / r.plain);
     std::printf("nn %s n=%u: one M evaluation (m=%u): engine %.1f us, warm %.1f us, nanoflann %.1f us, brute %.0f us\n",
