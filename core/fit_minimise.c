@@ -2,7 +2,9 @@
 // Each free parameter in turn is tried at v + step, then v - step; a success keeps going the same way
 // with the step doubled (up to step_max), a failure on both sides halves the step and moves on.
 // Converged when every free step is below its tolerance. No allocation, no gradients: M is not smooth
-// (nearest-point switches), so a derivative-free search is the robust choice.
+// (nearest-point switches), so a derivative-free search is the robust choice. The surface-only stages'
+// least squares is smooth enough for Levenberg-Marquardt steps (fit_lm.c), which hand over to this
+// search near the optimum.
 #include "fit_internal.h" // fit_state, fit_min_iterate
 #include "fmath.h"        // fm_clampf, fm_minf
 
