@@ -120,6 +120,7 @@ int fit_lm_iterate(fit_state *st) {
     bool small = true, moved = false;
     for (uint32_t k = 0; k < np; k++) {
         uint32_t p = mn->lm_idx[k];
+        if (!(mn->free_mask & FIT_BIT(p))) continue; // locked since the equations were built
         trial[p] = fm_clampf(mn->v[p] + x[k], mn->lo[p], mn->hi[p]);
         float dv = fm_absf(trial[p] - mn->v[p]);
         small &= dv < mn->tol[p];

@@ -496,6 +496,36 @@ static void random_starts(void) {
     }
 }
 
+// AUTO's last stage (the footprint's least squares) takes Levenberg-Marquardt steps, then a short
+// pattern search from 1.5-tolerance steps: on the replica region it needs a few tens of evaluations
+// where the pattern search alone needed about 170. A broken Jacobian (a sign, a rotation derivative)
+// leaves the work to the search and shows here as a stage of 100+ evaluations.
+static void refinement_stage_is_short(void) {
+    synth_spec s;
+    CHECK(synth_case("replica_cmm_region", 1, &s) == 0);
+    synth_truth t;
+    CHECK(fh_load(&s, &t) == 0);
+    fit_config c;
+    fh_config(&c, FIT_STRATEGY_AUTO);
+    probe_of(&s, &c);
+    fit_result r;
+    CHECK(fh_run(&c, &r, 64) == CORE_OK);
+    uint32_t n_st;
+    fit_strategy_stages(FIT_STRATEGY_AUTO, &n_st);
+    uint32_t first = 0, last = 0;
+    int seen = 0;
+    for (uint32_t i = 0; i < r.trace_n; i++)
+        if (r.trace[i].stage == n_st - 1 && r.trace[i].run == 0) {
+            if (!seen) first = r.trace[i].evals, seen = 1;
+            last = r.trace[i].evals;
+        }
+    printf("  least-squares stage: %u evaluations (of %u in all)\n", last - first + 1, r.evaluations);
+    CHECK(seen);
+    CHECK(last - first + 1 <= 60);
+    fh_err e = fh_compare(&r, &t);
+    CHECK(within_t(&e, &t, tol_of("replica_cmm")));
+}
+
 static void bad_arguments(void) {
     fit_config c;
     fit_config_default(&c);
@@ -532,6 +562,7 @@ int main(void) {
     RUN(uncertainty_grows_with_noise);
     RUN(noise_estimate_quantised);
     RUN(random_starts);
+    RUN(refinement_stage_is_short);
     RUN(bad_arguments);
     CHECK_EXIT();
 }
