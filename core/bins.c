@@ -20,10 +20,13 @@
 #define BINS_CBRT_STEPS 40u
 // Keeps the rare general search out of bins_nearest's block path (GCC, Clang would inline the single
 // call and spill the block path's registers); other compilers only lose that layout.
+// BINS_INLINE puts the whole query into bins_nearest_many's loop (the grid's fields stay in registers).
 #if defined(__GNUC__)
 #define BINS_OUT_OF_LINE __attribute__((noinline, cold))
+#define BINS_INLINE inline __attribute__((always_inline))
 #else
 #define BINS_OUT_OF_LINE
+#define BINS_INLINE inline
 #endif
 // +infinity without <math.h>.
 #define BINS_INF __builtin_inff()
@@ -439,7 +442,7 @@ BINS_OUT_OF_LINE static void bins_search(const bins *b, bins_q *s) {
     }
 }
 
-float bins_nearest(const bins *b, float qx, float qy, float qz, float r_max, uint32_t *hint) {
+static BINS_INLINE float bins_query(const bins *b, float qx, float qy, float qz, float r_max, uint32_t *hint) {
     CORE_ASSERT(b != 0 && b->n > 0u && b->cell_start != 0);
     const float nonfinite = (qx - qx) + (qy - qy) + (qz - qz); // 0, or NaN if any coordinate is not finite
     if (nonfinite != 0.0f) return nonfinite;
@@ -546,6 +549,19 @@ static void bins_safe_flat(bins *b, uint8_t *safe) {
             }
         }
     }
+}
+
+float bins_nearest(const bins *b, float qx, float qy, float qz, float r_max, uint32_t *hint) {
+    return bins_query(b, qx, qy, qz, r_max, hint);
+}
+
+void bins_nearest_many(const bins *b, const float *x, const float *y, const float *z, uint32_t m, float r_max,
+                       uint32_t *hints, float *d) {
+    CORE_ASSERT(x != 0 && y != 0 && z != 0 && d != 0);
+    if (hints)
+        for (uint32_t i = 0u; i < m; i++) d[i] = bins_query(b, x[i], y[i], z[i], r_max, &hints[i]);
+    else
+        for (uint32_t i = 0u; i < m; i++) d[i] = bins_query(b, x[i], y[i], z[i], r_max, 0);
 }
 
 core_err bins_attach_safe(bins *b, uint8_t *safe) {

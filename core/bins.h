@@ -93,6 +93,12 @@ core_err bins_build_cloud(bins *b, cloud *c, bins_storage *s, uint8_t *safe);
 // stopping when the next shell is farther than that distance.
 float bins_nearest(const bins *b, float qx, float qy, float qz, float r_max, uint32_t *hint);
 
+// m queries at once: d[i] = bins_nearest(b, x[i], y[i], z[i], r_max, hints ? &hints[i] : NULL) for
+// every i < m, bit for bit (NaN for a non-finite query point), in one loop that keeps the grid in
+// registers. hints may be NULL; x, y, z, d must not be (CORE_ASSERT), nor b (as bins_nearest).
+void bins_nearest_many(const bins *b, const float *x, const float *y, const float *z, uint32_t m, float r_max,
+                       uint32_t *hints, float *d);
+
 // Brute-force nearest distance over the same points, the oracle for tests and benchmarks; rounds the
 // squared distance exactly as bins_nearest does, so the two are bit-equal on the same host.
 float bins_nearest_brute(const bins *b, float qx, float qy, float qz);

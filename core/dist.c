@@ -2,7 +2,7 @@
 // template point, then max, (weighted) mean, rms and a trimmed mean over the per-point distances.
 // Sums are blocked (plain float sums of DIST_BLOCK points, then a compensated Kahan sum of the
 // blocks), so float results stay within a few ulp of a double computation at little cost.
-#include "dist.h"  // dist_template_to_scan, dist_directed_max
+#include "dist.h"  // dist_template_to_scan, dist_directed_max (bins_nearest_many through bins.h)
 #include "fmath.h" // fm_isfinite, fm_sqrtf
 
 #include <stdbool.h> // bool
@@ -70,9 +70,10 @@ static core_err dist_plain(const bins *scan, const dist_query *q, dist_stats *ou
     float H = 0.0f;
     for (uint32_t i0 = 0u; i0 < m; i0 += DIST_BLOCK) {
         const uint32_t i1 = m - i0 > DIST_BLOCK ? i0 + DIST_BLOCK : m;
-        float bwd = 0.0f, bwd2 = 0.0f;
+        float bwd = 0.0f, bwd2 = 0.0f, dd[DIST_BLOCK];
+        bins_nearest_many(scan, q->x + i0, q->y + i0, q->z + i0, i1 - i0, q->r_max, hints ? hints + i0 : 0, dd);
         for (uint32_t i = i0; i < i1; i++) {
-            const float d = bins_nearest(scan, q->x[i], q->y[i], q->z[i], q->r_max, hints ? &hints[i] : 0);
+            const float d = dd[i - i0];
             if (d != d) return CORE_ERR_NAN; // a template coordinate was not finite
             H = fm_maxf(H, d);
             bwd += d;

@@ -356,6 +356,43 @@ static void flat_block_path(void) {
     CHECK(check_queries_around(8, 1000, slo, shi) == 0);
 }
 
+static void many_equals_single(void) {
+    // bins_nearest_many is bins_nearest in a loop, bit for bit, with and without hints (the hints
+    // left behind equal too), capped and not, on a flat grid (block path) and a volume (general).
+    static float qx[3000], qy[3000], qz[3000], d[3000];
+    static uint32_t h1[3000], h2[3000];
+    for (int pass = 0; pass < 2; pass++) {
+        rng_seed(12 + pass);
+        const uint32_t n = 4000;
+        for (uint32_t i = 0; i < n; i++) {
+            px[i] = rng_range(0, 40); py[i] = rng_range(0, 30); pz[i] = pass ? rng_range(0, 30) : rng_range(0, 0.3);
+        }
+        CHECK(build(n, 0.0f) == CORE_OK);
+        CHECK(B.block == (pass ? 0u : 1u));
+        for (uint32_t k = 0; k < 3000; k++) {
+            qx[k] = rng_range(-5, 45); qy[k] = rng_range(-5, 35); qz[k] = rng_range(-2, pass ? 32 : 2);
+            h1[k] = h2[k] = (k % 3) ? (uint32_t)(rng_unit() * n) : BINS_NO_HINT;
+        }
+        qz[17] = NAN;
+        int bad = 0;
+        const float caps[2] = {INFINITY, 0.4f};
+        for (int c = 0; c < 2; c++) {
+            bins_nearest_many(&B, qx, qy, qz, 3000, caps[c], NULL, d);
+            for (uint32_t k = 0; k < 3000; k++) {
+                float want = bins_nearest(&B, qx[k], qy[k], qz[k], caps[c], NULL);
+                bad += memcmp(&want, &d[k], sizeof want) != 0;
+            }
+            bins_nearest_many(&B, qx, qy, qz, 3000, caps[c], h1, d);
+            for (uint32_t k = 0; k < 3000; k++) {
+                float want = bins_nearest(&B, qx[k], qy[k], qz[k], caps[c], &h2[k]);
+                bad += memcmp(&want, &d[k], sizeof want) != 0 || h1[k] != h2[k];
+            }
+        }
+        CHECK(isnan(d[17]));
+        CHECK(bad == 0);
+    }
+}
+
 static void build_errors(void) {
     for (int i = 0; i < 10; i++) { px[i] = (float)i; py[i] = 0; pz[i] = 0; }
     CHECK(bins_build(&B, px, py, pz, 0, store.cell_start, store.cursor, BINS_CELLS_MAX, 0) == CORE_ERR_EMPTY);
@@ -398,7 +435,7 @@ static void safe_radii_attach_errors(void) {
 // Each case runs twice: plain, then with safe radii attached (the shortcut paths must stay exact).
 #define CASES(X) X(random_volume) X(clustered_volume) X(grid_with_duplicates) X(points_on_cell_borders) \
     X(single_point) X(all_coincident) X(line_and_plane) X(thin_grid_2p5d) X(queries_one_metre_away)   \
-    X(few_cells_allowed) X(flat_block_path)
+    X(few_cells_allowed) X(flat_block_path) X(many_equals_single)
 #define SAFE_VARIANT(c) static void c##_safe(void) { with_safe = 1; c(); with_safe = 0; }
 CASES(SAFE_VARIANT)
 #define RUN_PLAIN(c) RUN(c);
