@@ -1,7 +1,9 @@
 // Goal: the core fit (core/fit.h) finds the ridge on its own (AUTO) and reports true h, w and axis
 // across profile families, poses, bases, noise, outliers, parallel ridges and ball-tip probing; it
 // says "no ridge" when there is none; its strategies, budgets, stage timeouts, locks and slices behave
-// as documented; the paper's naive strategies A-C are measured (not asserted) from random starts.
+// as documented; the paper's naive strategies A-C are measured (not asserted) from random starts;
+// the least-squares refinement's Levenberg-Marquardt steps have the right gradient and keep that
+// stage short.
 // Method: scans synthesised by sim/synth.h with known truth, fitted through the public API in slices;
 // errors against the truth checked against stated tolerances, and an accuracy table printed.
 #include <stdlib.h>          // rand
@@ -9,6 +11,7 @@
 #include "check.h"           // RUN, CHECK, CHECK_NEAR, SKIP
 #include "fit_harness.h"     // fh_load, fh_run, fh_compare
 #include "../sim/scan_io.h"  // scan_load_cloud
+#include "../core/fit_internal.h" // fit_footprint_normal_eq (white box: the least squares' gradient)
 
 // Tolerances (stated). Every case: axis direction within 0.5 deg, normal within 1.5 deg. Per class:
 //  - in-family, noise-free-ish (the B-spline-like and cosine ridges on flat bases, the replica CMM
@@ -526,6 +529,54 @@ static void refinement_stage_is_short(void) {
     CHECK(within_t(&e, &t, tol_of("replica_cmm")));
 }
 
+// White box (core/fit_internal.h): the least squares' normal equations. Away from the optimum the
+// gradient b = sum J r must match central differences of the objective (sum r^2 / 2 over the footprint)
+// for the pose moves, h, w and the bend; a wrong chain rule (sign, rotation, bend weight) shows at once.
+static void normal_equations_gradient(void) {
+    synth_spec s;
+    CHECK(synth_case("replica_cmm_region", 1, &s) == 0);
+    synth_truth t;
+    CHECK(fh_load(&s, &t) == 0);
+    fit_config c;
+    fh_config(&c, FIT_STRATEGY_AUTO);
+    probe_of(&s, &c);
+    fit_result r;
+    CHECK(fh_run(&c, &r, 64) == CORE_OK);
+    fit_state *st = &fh_state; // after the fit: ref = the best pose, best_intr its shape
+    float v[FIT_PARAMS_MAX];
+    for (unsigned p = 0; p < FIT_PARAMS_MAX; p++) v[p] = p <= FIT_RZ ? 0.0f : st->best_intr[p];
+    // Off the optimum by a few tolerances in every direction.
+    v[FIT_TY] += 0.05f, v[FIT_TZ] -= 0.03f, v[FIT_RX] += 0.004f, v[FIT_RY] -= 0.002f, v[FIT_RZ] += 0.003f;
+    v[FIT_H] *= 1.04f, v[FIT_W] *= 0.97f, v[FIT_C1Z] += 0.05f, v[FIT_C3Y] -= 0.05f;
+    st->stage_sub = st->sub_n;
+    const uint8_t idx[FIT_PARAMS_MAX] = {FIT_TY, FIT_TZ, FIT_RX, FIT_RY, FIT_RZ, FIT_H, FIT_W, FIT_C1Z, FIT_C3Y};
+    // Small steps: the footprint's point set (foot band, windows) changes with v, and a point crossing
+    // a band edge makes a jump the Gauss-Newton model leaves out; at these steps few cross.
+    const float step[] = {2e-5f, 2e-5f, 2e-6f, 2e-6f, 2e-6f, 2e-5f, 2e-5f, 2e-5f, 2e-5f};
+    const uint32_t np = sizeof step / sizeof step[0];
+    float A[FIT_PARAMS_MAX * FIT_PARAMS_MAX], b[FIT_PARAMS_MAX];
+    CHECK(fit_footprint_normal_eq(st, v, np, idx, A, b) == CORE_OK);
+    int bad = 0;
+    for (uint32_t k = 0; k < np; k++) {
+        double f[2];
+        for (int sgn = 0; sgn < 2; sgn++) {
+            float w[FIT_PARAMS_MAX];
+            memcpy(w, v, sizeof w);
+            w[idx[k]] += (sgn ? -1 : 1) * step[k];
+            float ms;
+            uint32_t count;
+            CHECK(fit_footprint_ms(st, w, 0, &ms, &count) == CORE_OK);
+            f[sgn] = 0.5 * ms * count;
+        }
+        double g = (f[0] - f[1]) / (2.0 * step[k]);
+        int ok = fabs(b[k] - g) <= 0.05 * fabs(g) + 1e-3 * sqrt(A[k * np + k] + 1e-12);
+        printf("  d/d%-2u: normal equations %+10.4f, differences %+10.4f%s\n", idx[k], b[k], g, ok ? "" : "  <-");
+        bad += !ok;
+        CHECK(A[k * np + k] > 0.0f);
+    }
+    CHECK(bad == 0);
+}
+
 static void bad_arguments(void) {
     fit_config c;
     fit_config_default(&c);
@@ -563,6 +614,7 @@ int main(void) {
     RUN(noise_estimate_quantised);
     RUN(random_starts);
     RUN(refinement_stage_is_short);
+    RUN(normal_equations_gradient);
     RUN(bad_arguments);
     CHECK_EXIT();
 }
