@@ -8,10 +8,12 @@
 // the surface and far away are then compared with the brute force on both grids.
 #include <math.h>    // sin
 #include <stdint.h>  // uint32_t
-#include <string.h>  // memcmp, memcpy
+#include <stdio.h>   // printf, snprintf
+#include <string.h>  // memcmp, memcpy, strncmp
 #include "check.h"   // RUN, CHECK
 #include "../core/bins.h"  // bins_build_cloud, bins_build, bins_attach_safe
 #include "../core/cloud.h" // cloud_append, cloud_finalize
+#include "../sim/scan_io.h"   // scan_load_cloud
 
 #define N 20000u
 
@@ -103,9 +105,79 @@ static void cloud_errors(void) {
     CHECK(bins_build_cloud(&b, &C, &store_c, safe_c) == CORE_ERR_EMPTY);
 }
 
+// Real scans, in-repo replicas (mm) and PCL's public clouds (metres, read as mm): flat and volume
+// grids alike answer queries near the surface, between points and far off, bit-equal to the brute
+// force, cold, warm-started and in batches; sampled safe radii are within half the nearest distance.
+static void real_scans_exact(void) {
+    const char *dir = check_shared_scans();
+    static const char *const files[] = {"sim/scans/replica_cmm_region.xyz", "sim/scans/replica_laser_region.xyz",
+                                        "sim/scans/replica_cmm_full.ply", "pcl/bun0.pcd", "pcl/milk.pcd",
+                                        "pcl/sac_plane_test.pcd", "pcl/noisy_slice_displaced.pcd",
+                                        "pcl/table_scene_mug_stereo_textured.pcd"};
+    static float qx[3000], qy[3000], qz[3000], dm[3000];
+    static uint32_t hm[3000];
+    for (unsigned f = 0; f < sizeof files / sizeof files[0]; f++) {
+        const int shared = strncmp(files[f], "pcl/", 4) == 0;
+        if (shared && !dir) {
+            printf("  %s: skipped, ../shared/scans absent\n", files[f]);
+            continue;
+        }
+        char path[512];
+        snprintf(path, sizeof path, "%s%s%s", shared ? dir : "", shared ? "/" : "", files[f]);
+        // The table scene holds 209,280 valid points: every 4th fits the store.
+        scan_read_opts o = {SCAN_FMT_AUTO, shared ? 1000.0 : 1.0, strstr(files[f], "table") ? 4u : 1u};
+        scan_read_info info;
+        if (scan_load_cloud(path, &o, &C, &info) != 0) {
+            printf("  %s: %s\n", files[f], info.error);
+            CHECK(!"scan readable");
+            continue;
+        }
+        bins b;
+        CHECK(bins_build_cloud(&b, &C, &store_c, safe_c) == CORE_OK);
+        rng_state = 0x9E3779B97F4A7C15ull + f;
+        const float spread = 2.0f * b.cell[0];
+        for (uint32_t k = 0; k < 3000; k++) {
+            const uint32_t i = (uint32_t)(rng_unit() * C.n);
+            const float far = k % 10 == 9 ? 1000.0f : 0.0f;
+            qx[k] = C.x[i] + spread * (float)(rng_unit() - 0.5) + far;
+            qy[k] = C.y[i] + spread * (float)(rng_unit() - 0.5) - far;
+            qz[k] = C.z[i] + spread * (float)(rng_unit() - 0.5) + far;
+            hm[k] = BINS_NO_HINT;
+        }
+        int bad = 0;
+        uint32_t hint = BINS_NO_HINT;
+        bins_nearest_many(&b, qx, qy, qz, 3000, INFINITY, hm, dm);
+        for (uint32_t k = 0; k < 3000; k++) {
+            const float want = bins_nearest_brute(&b, qx[k], qy[k], qz[k]);
+            bad += bins_nearest(&b, qx[k], qy[k], qz[k], INFINITY, NULL) != want;
+            bad += bins_nearest(&b, qx[k], qy[k], qz[k], INFINITY, &hint) != want;
+            bad += dm[k] != want;
+        }
+        bins_nearest_many(&b, qx, qy, qz, 3000, INFINITY, hm, dm); // warm from the first pass
+        for (uint32_t k = 0; k < 3000; k++) bad += dm[k] != bins_nearest_brute(&b, qx[k], qy[k], qz[k]);
+        int loose_radii = 0;
+        for (uint32_t k = 0; k < 300; k++) {
+            const uint32_t i = (uint32_t)(rng_unit() * C.n);
+            double best = INFINITY;
+            for (uint32_t j = 0; j < C.n; j++) {
+                if (j == i) continue;
+                double dx = (double)C.x[j] - C.x[i], dy = (double)C.y[j] - C.y[i], dz = (double)C.z[j] - C.z[i];
+                double d = dx * dx + dy * dy + dz * dz;
+                if (d < best) best = d;
+            }
+            loose_radii += (double)b.safe[i] * b.safe_unit > 0.5 * sqrt(best);
+        }
+        printf("  %-40s %6u points, grid %ux%ux%u (%s), cell %.3f mm: %d wrong distances, %d radii too large\n",
+               files[f], C.n, b.nx, b.ny, b.nz, b.block ? "flat: block path" : "general", b.cell[0], bad, loose_radii);
+        CHECK(bad == 0);
+        CHECK(loose_radii == 0);
+    }
+}
+
 int main(void) {
     RUN(cloud_equals_build_and_attach);
     RUN(cloud_without_safe_is_build);
     RUN(cloud_errors);
+    RUN(real_scans_exact);
     CHECK_EXIT();
 }
