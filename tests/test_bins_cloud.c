@@ -5,7 +5,9 @@
 // Method: one seeded 2.5D scan-like surface (wavy sheet with noise, 20000 points, 1000 mm offset so
 // re-centring matters) held twice, in a cloud and in plain arrays; the cloud goes through the
 // convenience, the arrays through the two calls, and every field and array is compared; queries near
-// the surface and far away are then compared with the brute force on both grids.
+// the surface and far away are then compared with the brute force on both grids. Then the real scans
+// (the in-repo replicas and ../shared/scans' PCL clouds, skipped when absent): queries around random
+// scan points and 1 m off, cold, warm and batched, bit-equal to the brute force; safe radii sampled.
 #include <math.h>    // sin
 #include <stdint.h>  // uint32_t
 #include <stdio.h>   // printf, snprintf
