@@ -111,7 +111,7 @@ void ridge_profile_controls(float h, float w, float a, float cy[RIDGE_PROFILE_CP
 // offset points that fold back (concave parts tighter than the ball) are dropped. The first and last
 // output vertices are at py[0] and py[n-1]. minus_r != 0 subtracts r (the vertical probe).
 // Cost about O(n) (an exact upper envelope of the vertices' circles plus each segment's offset line
-// over the few outputs it covers), whatever r; about 4 KB of stack.
+// over the few outputs it covers), whatever r; 8 bytes of stack per RIDGE_PROFILE_SAMPLES_MAX.
 // @retval CORE_OK
 // @retval CORE_ERR_ARG       NULL, n < 2, r < 0, y decreasing somewhere, out_max < n
 // @retval CORE_ERR_CAPACITY  n > RIDGE_PROFILE_SAMPLES_MAX
