@@ -15,7 +15,6 @@
 #include <time.h>          // clock_gettime
 #include <unistd.h>        // fork, execl
 #include <modbus.h>        // modbus_new_tcp
-#include "../core/config.h" // TEMPLATE_POINTS_MAX
 #include "../board/regmap.h" // REG_*
 #include "check.h"         // RUN, CHECK
 
@@ -186,7 +185,7 @@ static void test_bad_requests(void) {
 }
 
 // Starts a fit and, while it runs: writes answer 06, reads keep answering (latency measured),
-// a second client interleaves, ABORT is not needed; then the result is latched once.
+// a second client interleaves, ABORT is not needed; then each fit latches its result once.
 static void test_fit_busy_and_latency(void) {
     modbus_t *m = client(), *m2 = client();
     CHECK(m && m2);
@@ -194,10 +193,6 @@ static void test_fit_busy_and_latency(void) {
         return;
     CHECK(upload_all(m) == 0);
     set_vertical_probe(m);
-    // The largest template makes the fit last long enough (tens of ms) to poll it many times however
-    // fast the machine; the claim under test is the answer time during a fit, not the fit's speed.
-    uint16_t big_m[2] = {(uint16_t)(TEMPLATE_POINTS_MAX >> 16), (uint16_t)(TEMPLATE_POINTS_MAX & 0xffffu)};
-    CHECK(modbus_write_registers(m, REG_P_M, 2, big_m) == 2);
     uint16_t rseq0 = reg(m, REG_STATUS_RESULT_SEQ), st[20], p[2];
     CHECK(cmd(m, CMD_START_FIT) == 2);
     reg_put_f32(p, 2.0f);
@@ -206,27 +201,36 @@ static void test_fit_busy_and_latency(void) {
     CHECK(exception_of(batch(m2, (uint16_t)(reg(m2, REG_BATCH_SEQ) + 1u), 0, 1)) == 6);
     CHECK(exception_of(cmd(m2, CMD_CLEAR_POINTS)) == 6);
     CHECK(exception_of(cmd(m2, CMD_START_FIT)) == 6);
+    // The answer time is sampled over several fits of the same points (a fit takes only milliseconds,
+    // and the checks above already used part of the first): START again after each DONE until enough
+    // answers were timed while FITTING.
     double worst = 0, sum = 0;
-    int polls = 0;
+    int polls = 0, fits = 1;
     double t0 = now_ms();
-    for (int i = 0; i < 100000 && now_ms() - t0 < 20000; i++) {
+    for (int i = 0; i < 100000 && now_ms() - t0 < 20000 && polls < 40; i++) {
         double q = now_ms();
         modbus_t *c = (i & 1) ? m2 : m; // two clients interleaved
         if (modbus_read_registers(c, REG_STATUS_FIRST, 20, st) != 20)
             break;
         double dt = now_ms() - q;
-        if (st[0] != STATE_FITTING)
-            break;
+        if (st[0] != STATE_FITTING) {
+            if (fits >= 20 || cmd(m, CMD_START_FIT) != 2)
+                break;
+            fits++;
+            continue;
+        }
         polls++;
         sum += dt;
         if (dt > worst)
             worst = dt;
     }
-    printf("  modbus answer time while fitting: %d polls, max %.3f ms, mean %.3f ms\n", polls, worst,
-           polls ? sum / polls : 0.0);
+    while (reg(m, REG_STATUS_FIRST) == STATE_FITTING && now_ms() - t0 < 20000) {
+    }
+    printf("  modbus answer time while fitting: %d polls over %d fits, max %.3f ms, mean %.3f ms\n", polls, fits,
+           worst, polls ? sum / polls : 0.0);
     CHECK(polls > 5);
     CHECK(worst < 10.0); // "within a few ms": one slice (~1 ms) plus the fit's start
-    CHECK(reg(m, REG_STATUS_RESULT_SEQ) == (uint16_t)(rseq0 + 1u));
+    CHECK(reg(m, REG_STATUS_RESULT_SEQ) == (uint16_t)(rseq0 + (unsigned)fits));
     CHECK(reg(m, REG_R_VERDICT) == VERDICT_PASS);
     CHECK(points_held(m2) == scan_n);
     uint16_t r1[REG_RESULT_COUNT], r2[REG_RESULT_COUNT];
