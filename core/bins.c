@@ -447,32 +447,29 @@ static BINS_INLINE float bins_query(const bins *b, float qx, float qy, float qz,
     const float nonfinite = (qx - qx) + (qy - qy) + (qz - qz); // 0, or NaN if any coordinate is not finite
     if (nonfinite != 0.0f) return nonfinite;
     const bool capped = fm_isfinite(r_max) && r_max >= 0.0f;
-    bins_q s;
-    s.qx = qx, s.qy = qy, s.qz = qz;
-    s.best2 = capped ? r_max * r_max : BINS_INF;
-    s.bi = BINS_NO_HINT;
+    // Locals, not a bins_q: its address goes to the rare general search only, built on the way there.
+    float best2 = capped ? r_max * r_max : BINS_INF;
+    uint32_t bi = BINS_NO_HINT;
     if (hint && *hint < b->n) {
-        float d2 = bins_d2(b, *hint, qx, qy, qz);
-        if (d2 < s.best2) {
-            s.best2 = d2;
-            s.bi = *hint;
+        const float d2 = bins_d2(b, *hint, qx, qy, qz);
+        if (d2 < best2) {
+            best2 = d2;
+            bi = *hint;
         }
     }
     // A hint whose safe ball holds q is the nearest point: the warm-started query ends here.
-    if (b->safe && s.bi != BINS_NO_HINT && s.best2 <= bins_safe_r2(b, s.bi)) return fm_sqrtf(s.best2);
-    s.gx = (qx - b->lo[0]) * b->inv_cell[0];
-    s.gy = (qy - b->lo[1]) * b->inv_cell[1];
-    s.gz = (qz - b->lo[2]) * b->inv_cell[2];
+    if (b->safe && bi != BINS_NO_HINT && best2 <= bins_safe_r2(b, bi)) return fm_sqrtf(best2);
+    const float gx = (qx - b->lo[0]) * b->inv_cell[0], gy = (qy - b->lo[1]) * b->inv_cell[1];
     // Rounding slack for this query: the grid's own plus a share of the query's magnitude.
-    s.qs = b->slack + (bins_abs(qx) + bins_abs(qy) + bins_abs(qz)) * BINS_SLACK_REL;
+    const float qs = b->slack + (bins_abs(qx) + bins_abs(qy) + bins_abs(qz)) * BINS_SLACK_REL;
     bool done = false;
     if (b->block) {
         // A flat grid: the 2 x 2 columns nearest q (its own and the neighbours across its nearer
         // faces), two runs of contiguous points scanned as fixed windows. Done when the ball of the
         // best distance lies inside the block (q is at least half a cell inside each inner face).
         const int32_t nx = (int32_t)b->nx, ny = (int32_t)b->ny;
-        const float tx = fm_minf(fm_maxf(s.gx - 0.5f, 0.0f), (float)(nx - 2));
-        const float ty = fm_minf(fm_maxf(s.gy - 0.5f, 0.0f), (float)(ny - 2));
+        const float tx = fm_minf(fm_maxf(gx - 0.5f, 0.0f), (float)(nx - 2));
+        const float ty = fm_minf(fm_maxf(gy - 0.5f, 0.0f), (float)(ny - 2));
         const int32_t fx = (int32_t)tx, fy = (int32_t)ty;
         const uint32_t c0 = (uint32_t)(fy * nx + fx), c1 = c0 + (uint32_t)nx, last = b->n - BINS_WINDOW;
         const uint32_t *cs = b->cell_start;
@@ -480,24 +477,34 @@ static BINS_INLINE float bins_query(const bins *b, float qx, float qy, float qz,
         const uint32_t w0 = a0 < last ? a0 : last, w1 = a1 < last ? a1 : last;
         bins_win win;
         const float m = bins_windows(b, w0, w1, qx, qy, qz, &win);
-        if (m < s.best2) {
-            s.best2 = m;
-            s.bi = BINS_IN_WINDOW;
+        if (m < best2) {
+            best2 = m;
+            bi = BINS_IN_WINDOW;
         }
-        if (e0 > w0 + BINS_WINDOW) bins_scan(b, w0 + BINS_WINDOW, e0, qx, qy, qz, &s.best2, &s.bi);
-        if (e1 > w1 + BINS_WINDOW) bins_scan(b, w1 + BINS_WINDOW, e1, qx, qy, qz, &s.best2, &s.bi);
+        if (e0 > w0 + BINS_WINDOW) bins_scan(b, w0 + BINS_WINDOW, e0, qx, qy, qz, &best2, &bi);
+        if (e1 > w1 + BINS_WINDOW) bins_scan(b, w1 + BINS_WINDOW, e1, qx, qy, qz, &best2, &bi);
         // Room to the block's faces in cells; a face on the grid's edge has nothing beyond it.
         const float fxf = (float)fx, fyf = (float)fy;
-        const float rx = fm_minf(fx > 0 ? s.gx - fxf : BINS_INF, fx + 2 < nx ? fxf + 2.0f - s.gx : BINS_INF);
-        const float ry = fm_minf(fy > 0 ? s.gy - fyf : BINS_INF, fy + 2 < ny ? fyf + 2.0f - s.gy : BINS_INF);
-        const float room = fm_minf(rx * b->cell[0], ry * b->cell[1]) - s.qs;
-        done = room > 0.0f && s.best2 <= room * room;
-        if (s.bi == BINS_IN_WINDOW && (hint || !done)) s.bi = bins_window_index(&win, s.best2, w0, w1);
+        const float rx = fm_minf(fx > 0 ? gx - fxf : BINS_INF, fx + 2 < nx ? fxf + 2.0f - gx : BINS_INF);
+        const float ry = fm_minf(fy > 0 ? gy - fyf : BINS_INF, fy + 2 < ny ? fyf + 2.0f - gy : BINS_INF);
+        const float room = fm_minf(rx * b->cell[0], ry * b->cell[1]) - qs;
+        done = room > 0.0f && best2 <= room * room;
+        if (bi == BINS_IN_WINDOW && (hint || !done)) bi = bins_window_index(&win, best2, w0, w1);
     }
-    if (!done) bins_search(b, &s);
-    if (s.bi == BINS_NO_HINT) return capped ? r_max : fm_sqrtf(s.best2);
-    if (hint) *hint = s.bi;
-    return fm_sqrtf(s.best2);
+    if (!done) {
+        bins_q s;
+        s.qx = qx, s.qy = qy, s.qz = qz;
+        s.gx = gx, s.gy = gy, s.gz = (qz - b->lo[2]) * b->inv_cell[2];
+        s.qs = qs;
+        s.best2 = best2;
+        s.bi = bi;
+        bins_search(b, &s);
+        best2 = s.best2;
+        bi = s.bi;
+    }
+    if (bi == BINS_NO_HINT) return capped ? r_max : fm_sqrtf(best2);
+    if (hint) *hint = bi;
+    return fm_sqrtf(best2);
 }
 
 // Squared distance from q to the nearest of the BINS_WINDOW points from a (vectorised like bins_windows).
