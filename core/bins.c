@@ -471,7 +471,7 @@ static BINS_INLINE float bins_query(const bins *b, float qx, float qy, float qz,
         const float tx = fm_minf(fm_maxf(gx - 0.5f, 0.0f), (float)(nx - 2));
         const float ty = fm_minf(fm_maxf(gy - 0.5f, 0.0f), (float)(ny - 2));
         const int32_t fx = (int32_t)tx, fy = (int32_t)ty;
-        const uint32_t c0 = (uint32_t)(fy * nx + fx), c1 = c0 + (uint32_t)nx, last = b->n - BINS_WINDOW;
+        const uint32_t c0 = (uint32_t)fy * b->nx + (uint32_t)fx, c1 = c0 + b->nx, last = b->n - BINS_WINDOW;
         const uint32_t *cs = b->cell_start;
         const uint32_t a0 = cs[c0], e0 = cs[c0 + 2u], a1 = cs[c1], e1 = cs[c1 + 2u];
         const uint32_t w0 = a0 < last ? a0 : last, w1 = a1 < last ? a1 : last;
