@@ -58,12 +58,15 @@ core_err bins_build(bins *b, float *x, float *y, float *z, uint32_t n,
                     uint32_t *cell_start, uint32_t *cursor, uint32_t cells_max, float cell_size);
 
 // Optional, after bins_build: fills safe[0, n) with each point's safe radius, half the distance to its
-// nearest other point (quantised down to 1/255 of a cell, at most one cell): within that radius of a
-// point, no other point is nearer. Then a query whose hint (or first point found) lies that close to
-// q returns at once: a warm-started query near the surface costs one distance. The table is indexed
-// like the permuted points, must outlive b, and is dropped by the next bins_build. 1 byte per point
-// (the scan then costs BINS_BYTES_PER_POINT + 1 = 15 bytes of static RAM per point).
-// Cost: one nearest-other-point query per point.
+// nearest other point (quantised down to 1/255 of a cell; at most one cell, and on a flat grid
+// (b->block) at most half a cell less rounding slack, the nearest other point being looked for only in
+// the 3 x 3 columns around the point's own): within that radius of a point, no other point is nearer.
+// Then a query whose hint (or first point found) lies that close to q returns at once: a warm-started
+// query near the surface costs one distance. The table is indexed like the permuted points, must
+// outlive b, and is dropped by the next bins_build. 1 byte per point (the scan then costs
+// BINS_BYTES_PER_POINT + 1 = 15 bytes of static RAM per point).
+// Cost: flat grid, cell by cell, one scan of the 3 x 3 columns' points (in 8-point windows) per point;
+// otherwise one capped nearest-other-point query per point.
 // @retval CORE_OK
 // @retval CORE_ERR_ARG  NULL, or b not built
 core_err bins_attach_safe(bins *b, uint8_t *safe);
