@@ -40,6 +40,8 @@
 // Marks a best point that lies in the windows, its index not looked up yet (never a point index:
 // n <= UINT32_MAX - 1, so indices stop at UINT32_MAX - 2).
 #define BINS_IN_WINDOW (UINT32_MAX - 1u)
+// Queries bins_nearest_many triages at a time (two stack arrays of this many entries).
+#define BINS_BATCH 32u
 
 // Squared distance, written once so bins_nearest and bins_nearest_brute round identically.
 static inline float bins_d2(const bins *b, uint32_t i, float qx, float qy, float qz) {
@@ -269,9 +271,13 @@ static inline float bins_windows(const bins *b, uint32_t a, uint32_t c, float qx
 // Index of a window point at squared distance m (m came from w: some f, e and d equal it), back
 // down the reduction: the f lane, then which half of e, then which window of d.
 static inline uint32_t bins_window_index(const bins_win *w, float m, uint32_t a, uint32_t c) {
-    uint32_t k = w->f[0] == m ? 0u : (w->f[1] == m ? 1u : (w->f[2] == m ? 2u : 3u));
-    k = w->e[k] == m ? k : k + BINS_WINDOW / 2u;
-    return w->d[k] == m ? a + k : c + k;
+    // Selects written to become conditional moves: which lane wins is data, not a pattern to predict.
+    uint32_t k = 3u;
+    k = w->f[2] == m ? 2u : k;
+    k = w->f[1] == m ? 1u : k;
+    k = w->f[0] == m ? 0u : k;
+    k += w->e[k] == m ? 0u : BINS_WINDOW / 2u;
+    return (w->d[k] == m ? a : c) + k;
 }
 
 _Static_assert(BINS_WINDOW == 8u, "bins_windows' last reduction step is written for 8-point windows");
@@ -477,10 +483,9 @@ static BINS_INLINE float bins_query(const bins *b, float qx, float qy, float qz,
         const uint32_t w0 = a0 < last ? a0 : last, w1 = a1 < last ? a1 : last;
         bins_win win;
         const float m = bins_windows(b, w0, w1, qx, qy, qz, &win);
-        if (m < best2) {
-            best2 = m;
-            bi = BINS_IN_WINDOW;
-        }
+        const bool nearer = m < best2;
+        bi = nearer ? BINS_IN_WINDOW : bi;
+        best2 = nearer ? m : best2;
         if (e0 > w0 + BINS_WINDOW) bins_scan(b, w0 + BINS_WINDOW, e0, qx, qy, qz, &best2, &bi);
         if (e1 > w1 + BINS_WINDOW) bins_scan(b, w1 + BINS_WINDOW, e1, qx, qy, qz, &best2, &bi);
         // Room to the block's faces in cells; a face on the grid's edge has nothing beyond it.
@@ -565,7 +570,30 @@ float bins_nearest(const bins *b, float qx, float qy, float qz, float r_max, uin
 void bins_nearest_many(const bins *b, const float *x, const float *y, const float *z, uint32_t m, float r_max,
                        uint32_t *hints, float *d) {
     CORE_ASSERT(x != 0 && y != 0 && z != 0 && d != 0);
-    if (hints)
+    if (hints && b->safe) {
+        // Warm-started with safe radii: first every hint's test, branch-free, listing the queries it
+        // does not settle; then only those, in full. Whether a hint settles its query is a coin toss
+        // query by query: as a branch it would be mispredicted about every other time.
+        const float cap2 = fm_isfinite(r_max) && r_max >= 0.0f ? r_max * r_max : BINS_INF;
+        for (uint32_t i0 = 0u; i0 < m; i0 += BINS_BATCH) {
+            const uint32_t i1 = m - i0 > BINS_BATCH ? i0 + BINS_BATCH : m;
+            uint32_t todo[BINS_BATCH], k = 0u;
+            for (uint32_t i = i0; i < i1; i++) {
+                const uint32_t h = hints[i] < b->n ? hints[i] : 0u;
+                const float d2 = bins_d2(b, h, x[i], y[i], z[i]);
+                // Bitwise, not &&: no branch. ok is bins_query's own hint test.
+                const uint32_t ok = (uint32_t)(hints[i] < b->n) & (uint32_t)(d2 <= bins_safe_r2(b, h)) &
+                                    (uint32_t)(d2 < cap2);
+                d[i] = fm_sqrtf(d2);
+                todo[k] = i;
+                k += 1u - ok;
+            }
+            for (uint32_t j = 0u; j < k; j++) {
+                const uint32_t i = todo[j];
+                d[i] = bins_query(b, x[i], y[i], z[i], r_max, &hints[i]);
+            }
+        }
+    } else if (hints)
         for (uint32_t i = 0u; i < m; i++) d[i] = bins_query(b, x[i], y[i], z[i], r_max, &hints[i]);
     else
         for (uint32_t i = 0u; i < m; i++) d[i] = bins_query(b, x[i], y[i], z[i], r_max, 0);

@@ -98,7 +98,9 @@ float bins_nearest(const bins *b, float qx, float qy, float qz, float r_max, uin
 
 // m queries at once: d[i] = bins_nearest(b, x[i], y[i], z[i], r_max, hints ? &hints[i] : NULL) for
 // every i < m, bit for bit (NaN for a non-finite query point), in one loop that keeps the grid in
-// registers. hints may be NULL; x, y, z, d must not be (CORE_ASSERT), nor b (as bins_nearest).
+// registers. With hints and safe radii, the hint tests of a batch of queries run first, without a
+// branch, and only the queries they leave open run the rest: a warm start costs no mispredicted
+// branch. hints may be NULL; x, y, z, d must not be (CORE_ASSERT), nor b (as bins_nearest).
 void bins_nearest_many(const bins *b, const float *x, const float *y, const float *z, uint32_t m, float r_max,
                        uint32_t *hints, float *d);
 

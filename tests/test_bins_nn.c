@@ -389,6 +389,20 @@ static void many_equals_single(void) {
             }
         }
         CHECK(isnan(d[17]));
+        // Hints near but often not at the answer: each query moved by a fraction of a cell, started
+        // from the unmoved query's nearest (a fit's next pose); many, single and brute force agree.
+        for (uint32_t k = 0; k < 3000; k++) h2[k] = h1[k];
+        for (uint32_t k = 0; k < 3000; k++) {
+            qx[k] += 0.4f * B.cell[0] * (float)(rng_unit() - 0.5);
+            qy[k] += 0.4f * B.cell[0] * (float)(rng_unit() - 0.5);
+            qz[k] += 0.1f * (float)(rng_unit() - 0.5);
+        }
+        bins_nearest_many(&B, qx, qy, qz, 3000, INFINITY, h1, d);
+        for (uint32_t k = 0; k < 3000; k++) {
+            float want = bins_nearest(&B, qx[k], qy[k], qz[k], INFINITY, &h2[k]);
+            bad += memcmp(&want, &d[k], sizeof want) != 0 || h1[k] != h2[k];
+            if (k != 17) bad += want != bins_nearest_brute(&B, qx[k], qy[k], qz[k]);
+        }
         CHECK(bad == 0);
     }
 }
