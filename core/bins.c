@@ -262,7 +262,8 @@ static inline float bins_windows(const bins *b, uint32_t a, uint32_t c, float qx
         const float dx = xc[k] - qx, dy = yc[k] - qy, dz = zc[k] - qz;
         w->d[BINS_WINDOW + k] = dx * dx + dy * dy + dz * dz;
     }
-    for (uint32_t k = 0u; k < BINS_WINDOW; k++) w->e[k] = w->d[BINS_WINDOW + k] < w->d[k] ? w->d[BINS_WINDOW + k] : w->d[k];
+    for (uint32_t k = 0u; k < BINS_WINDOW; k++)
+        w->e[k] = w->d[BINS_WINDOW + k] < w->d[k] ? w->d[BINS_WINDOW + k] : w->d[k];
     for (uint32_t k = 0u; k < BINS_WINDOW / 2u; k++)
         w->f[k] = w->e[BINS_WINDOW / 2u + k] < w->e[k] ? w->e[BINS_WINDOW / 2u + k] : w->e[k];
     return fm_minf(fm_minf(w->f[0], w->f[1]), fm_minf(w->f[2], w->f[3]));
@@ -521,7 +522,8 @@ static inline float bins_window_min(const bins *b, uint32_t a, float qx, float q
         d[k] = dx * dx + dy * dy + dz * dz;
     }
     float f[BINS_WINDOW / 2u];
-    for (uint32_t k = 0u; k < BINS_WINDOW / 2u; k++) f[k] = d[BINS_WINDOW / 2u + k] < d[k] ? d[BINS_WINDOW / 2u + k] : d[k];
+    for (uint32_t k = 0u; k < BINS_WINDOW / 2u; k++)
+        f[k] = d[BINS_WINDOW / 2u + k] < d[k] ? d[BINS_WINDOW / 2u + k] : d[k];
     return fm_minf(fm_minf(f[0], f[1]), fm_minf(f[2], f[3]));
 }
 
