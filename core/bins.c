@@ -231,7 +231,7 @@ static inline void bins_scan(const bins *b, uint32_t i0, uint32_t i1, float qx, 
     for (uint32_t i = i0; i < i1; i++) {
         float dx = X[i] - qx, dy = Y[i] - qy, dz = Z[i] - qz;
         float d2 = dx * dx + dy * dy + dz * dz;
-        // Branch-free (cmov, minss): which point wins is data-dependent and mispredicts otherwise.
+        // Without branches (cmov, minss): which point wins is data-dependent and mispredicts otherwise.
         const bool closer = d2 < bb;
         bj = closer ? i : bj;
         bb = closer ? d2 : bb;

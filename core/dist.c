@@ -1,7 +1,7 @@
 // Hausdorff-type distances from template points to a scan in bins: one nearest-neighbour query per
 // template point, then max, (weighted) mean, rms and a trimmed mean over the per-point distances.
 // Sums are blocked (plain float sums of DIST_BLOCK points, then a compensated Kahan sum of the
-// blocks), so float results stay within a few ulp of a double computation at little cost.
+// blocks), so float results stay within a few ulp of a wider-precision computation at little cost.
 #include "dist.h"  // dist_template_to_scan, dist_directed_max (bins_nearest_many through bins.h)
 #include "fmath.h" // fm_isfinite, fm_sqrtf
 
