@@ -499,20 +499,25 @@ static void random_starts(void) {
     }
 }
 
+// AUTO on the shipped replica region with its probe settings (the white-box cases start from it).
+static void fit_replica_region(synth_truth *t, fit_result *r) {
+    synth_spec s;
+    CHECK(synth_case("replica_cmm_region", 1, &s) == 0);
+    CHECK(fh_load(&s, t) == 0);
+    fit_config c;
+    fh_config(&c, FIT_STRATEGY_AUTO);
+    probe_of(&s, &c);
+    CHECK(fh_run(&c, r, 64) == CORE_OK);
+}
+
 // AUTO's last stage (the footprint's least squares) takes Levenberg-Marquardt steps, then a short
 // pattern search from 1.5-tolerance steps: on the replica region it needs a few tens of evaluations
 // where the pattern search alone needed about 170. A broken Jacobian (a sign, a rotation derivative)
 // leaves the work to the search and shows here as a stage of 100+ evaluations.
 static void refinement_stage_is_short(void) {
-    synth_spec s;
-    CHECK(synth_case("replica_cmm_region", 1, &s) == 0);
     synth_truth t;
-    CHECK(fh_load(&s, &t) == 0);
-    fit_config c;
-    fh_config(&c, FIT_STRATEGY_AUTO);
-    probe_of(&s, &c);
     fit_result r;
-    CHECK(fh_run(&c, &r, 64) == CORE_OK);
+    fit_replica_region(&t, &r);
     uint32_t n_st;
     fit_strategy_stages(FIT_STRATEGY_AUTO, &n_st);
     uint32_t first = 0, last = 0;
@@ -533,15 +538,9 @@ static void refinement_stage_is_short(void) {
 // gradient b = sum J r must match central differences of the objective (sum r^2 / 2 over the footprint)
 // for the pose moves, h, w and the bend; a wrong chain rule (sign, rotation, bend weight) shows at once.
 static void normal_equations_gradient(void) {
-    synth_spec s;
-    CHECK(synth_case("replica_cmm_region", 1, &s) == 0);
     synth_truth t;
-    CHECK(fh_load(&s, &t) == 0);
-    fit_config c;
-    fh_config(&c, FIT_STRATEGY_AUTO);
-    probe_of(&s, &c);
     fit_result r;
-    CHECK(fh_run(&c, &r, 64) == CORE_OK);
+    fit_replica_region(&t, &r);
     fit_state *st = &fh_state; // after the fit: ref = the best pose, best_intr its shape
     float v[FIT_PARAMS_MAX];
     for (unsigned p = 0; p < FIT_PARAMS_MAX; p++) v[p] = p <= FIT_RZ ? 0.0f : st->best_intr[p];
