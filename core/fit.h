@@ -18,7 +18,8 @@
 //   FIT_TX along the ridge, FIT_TY across, FIT_TZ along the normal,
 //   FIT_RX roll about the ridge axis, FIT_RY pitch about the across direction, FIT_RZ yaw about the normal;
 // and the intrinsic parameters absolutely: FIT_H, FIT_W (the ridge_shape h, w), FIT_A (total width),
-// FIT_C1Y, FIT_C1Z, FIT_C3Y, FIT_C3Z (trajectory ends' offsets: bend), FIT_LEN (template length).
+// FIT_C1Y, FIT_C1Z, FIT_C3Y, FIT_C3Z (trajectory ends' offsets: bend), FIT_LEN (template length),
+// FIT_S (profile fullness, in [0, 1], starts at 0; only AUTO's h / w and final stages free it).
 // Lock bits (1u << fit_param) forbid the corresponding move: e.g. locking FIT_RZ keeps the given axis
 // direction within the base plane, locking FIT_H keeps h. The paper's 8 parameters are
 // FIT_MASK_POSE | FIT_MASK_HW; a, len and the bend stay fixed unless a stage frees them.
@@ -50,6 +51,7 @@ typedef enum fit_param {
     FIT_H, FIT_W, FIT_A,                                 // profile height, width (FWHM), total width
     FIT_C1Y, FIT_C1Z, FIT_C3Y, FIT_C3Z,                  // trajectory bend
     FIT_LEN,                                             // template length along the ridge
+    FIT_S,                                               // profile fullness (ridge_shape.s): 0 cosine-like, 1 bead
     FIT_PARAM_COUNT
 } fit_param;
 _Static_assert(FIT_PARAM_COUNT <= FIT_PARAMS_MAX, "fit parameters over FIT_PARAMS_MAX");
@@ -94,6 +96,8 @@ typedef struct fit_params {
     float h, w;          // ridge_shape profile parameters (not the measured h, w: see fit_result)
     float a, len;        // total width across, length along
     float c1[2], c3[2];  // (y, z) offsets of the trajectory ends in the local frame; 0 = straight
+    float s;             // profile fullness (ridge_shape.s) of the fit; output only: a start (D, or
+                         // AUTO's given start) begins at the default shape, 0, whatever it holds
 } fit_params;
 
 // Reads the clock in microseconds (any epoch, monotonic). ctx is fit_config.clock_ctx.

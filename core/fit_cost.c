@@ -9,6 +9,7 @@
 // the ridge points it no longer covers; the one-sided M alone rewards exactly that collapse.
 #include "fit_internal.h" // fit_state, fit_evaluate
 #include "fmath.h"        // fm_absf, fm_sqrtf
+#include "spline.h"       // spline_basis, SPLINE_ORDER
 
 // The foot band the least squares leaves out, as fractions of |h| above the base.
 #define FIT_FOOT_LO 0.04f
@@ -25,6 +26,7 @@ void fit_pose_of(const pose *ref, const float v[FIT_PARAMS_MAX], pose *out) {
 
 void fit_shape_of(const fit_state *st, const float v[FIT_PARAMS_MAX], ridge_shape *s) {
     ridge_shape_straight(s, v[FIT_H], v[FIT_W], v[FIT_A], v[FIT_LEN]);
+    s->s = v[FIT_S];
     s->c1[0] = -0.5f * v[FIT_LEN];
     s->c1[1] = v[FIT_C1Y];
     s->c1[2] = v[FIT_C1Z];
@@ -76,7 +78,7 @@ void fit_profile_init(fit_state *st) {
     ridge_template *t = &st->tmpl[0];
     st->tkey_valid[0] = false;
     st->unit_n = 0;
-    st->ps.valid = st->ps_dh.valid = st->ps_dw.valid = false;
+    st->ps.valid = st->ps_dh.valid = st->ps_dw.valid = st->ps_ds.valid = st->ps_s0.valid = false;
     // A fixed valid shape: the sampler cannot refuse it (unit_n = 0 would make every residual |z|).
     if (ridge_sample(&s, FIT_SURFACE_M, t) != CORE_OK || t->prof_n < 2u) return;
     uint32_t n = 0;
@@ -89,10 +91,30 @@ void fit_profile_init(fit_state *st) {
 // Builds into *pf the probed profile of (h, w) as a polyline (the config's probe: the profile itself,
 // the ball-centre envelope, or that moved down by r), with its segment vectors, inverse squared
 // lengths and the cell table (cached: nothing to do when pf already holds (h, w)).
-static void profile_build(const fit_state *st, fit_profile *pf, float h, float w) {
-    if (pf->valid && pf->h == h && pf->w == w) return;
+// A fuller bump (s > 0, or direct) is sampled straight from its control points at FIT_DIRECT_N
+// uniform curve parameters (cheap: no template sample), then scaled the same way.
+#define FIT_DIRECT_PER_SPAN 16u
+#define FIT_DIRECT_N (FIT_DIRECT_PER_SPAN * (RIDGE_PROFILE_CPS - 3u) + 1u)
+_Static_assert(FIT_DIRECT_N <= RIDGE_PROFILE_SAMPLES_MAX, "direct profile samples over capacity");
+static uint32_t unit_direct(float s, float h, float w, float *y, float *z) {
+    float cy[RIDGE_PROFILE_CPS], cz[RIDGE_PROFILE_CPS];
+    ridge_profile_controls_full(1.0f, 1.0f, RIDGE_A_OVER_W_MIN, s, cy, cz);
+    for (uint32_t j = 0; j < FIT_DIRECT_N; j++) {
+        float N[SPLINE_ORDER];
+        uint32_t f = spline_basis(RIDGE_PROFILE_CPS, (float)j / (float)(FIT_DIRECT_N - 1u), N, 0);
+        float uy = N[0] * cy[f] + N[1] * cy[f + 1u] + N[2] * cy[f + 2u] + N[3] * cy[f + 3u];
+        float uz = N[0] * cz[f] + N[1] * cz[f + 1u] + N[2] * cz[f + 2u] + N[3] * cz[f + 3u];
+        y[j] = w * uy, z[j] = h * uz;
+    }
+    return FIT_DIRECT_N;
+}
+
+static void profile_build(const fit_state *st, fit_profile *pf, float h, float w, float s, bool direct) {
+    if (pf->valid && pf->h == h && pf->w == w && pf->s == s && pf->direct == direct) return;
     uint32_t n = st->unit_n;
-    for (uint32_t k = 0; k < n; k++) pf->y[k] = w * st->unit_y[k], pf->z[k] = h * st->unit_z[k];
+    if (s != 0.0f || direct) n = unit_direct(s, h, w, pf->y, pf->z);
+    else
+        for (uint32_t k = 0; k < n; k++) pf->y[k] = w * st->unit_y[k], pf->z[k] = h * st->unit_z[k];
     if (st->cfg.probe != RIDGE_PROBE_SURFACE && st->cfg.tip_r > 0.0f && n >= 2u) {
         // ey / ez take the envelope, then it goes back (ridge_profile_dilate keeps <= n vertices).
         uint32_t n_env = 0;
@@ -126,12 +148,12 @@ static void profile_build(const fit_state *st, fit_profile *pf, float h, float w
         while (k + 2u < n && pf->y[k + 1u] <= yc) k++; // k only grows: n steps in all
         pf->lut[c] = (uint16_t)k;
     }
-    pf->h = h, pf->w = w;
+    pf->h = h, pf->w = w, pf->s = s, pf->direct = direct;
     pf->valid = true;
 }
 
 // The profile of the current (h, w) in st->ps.
-static void profile_scale(fit_state *st, float h, float w) { profile_build(st, &st->ps, h, w); }
+static void profile_scale(fit_state *st, float h, float w, float s) { profile_build(st, &st->ps, h, w, s, false); }
 
 static inline float segment_d2(const fit_profile *pf, uint32_t k, float y, float z) {
     float qy = y - pf->y[k], qz = z - pf->z[k];
@@ -280,7 +302,7 @@ static float footprint_term(fit_state *st, const pose *ps, const float v[FIT_PAR
     float foot_lo = fm_maxf(FIT_FOOT_LO * ha, 3.0f * st->noise_sigma), foot_hi = FIT_FOOT_HI * ha;
     if (!squared) foot_lo = foot_hi = 0.0f;
     if (!footprint_covers(st, ps, v)) footprint_gather(st, ps, v);
-    profile_scale(st, v[FIT_H], v[FIT_W]);
+    profile_scale(st, v[FIT_H], v[FIT_W], v[FIT_S]);
     const bins *b = st->scan;
     float half_len = 0.5f * v[FIT_LEN], half_a = 0.5f * v[FIT_A];
     float L2 = half_len > 0.0f ? 2.0f * half_len * half_len : 1.0f; // (len^2)/2
@@ -337,7 +359,8 @@ static core_err template_for(fit_state *st, const float v[FIT_PARAMS_MAX], uint3
     // of the current sample (or of the buffer's own last one; it checks the cross-section matches).
     const ridge_template *prof = &st->tmpl[use];
     const float *kc = st->tkey[st->tcur];
-    if (st->tkey_valid[st->tcur] && kc[FIT_H] == v[FIT_H] && kc[FIT_W] == v[FIT_W] && kc[FIT_A] == v[FIT_A])
+    if (st->tkey_valid[st->tcur] && kc[FIT_H] == v[FIT_H] && kc[FIT_W] == v[FIT_W] && kc[FIT_A] == v[FIT_A] &&
+        kc[FIT_S] == v[FIT_S])
         prof = &st->tmpl[st->tcur];
     st->tkey_valid[use] = false;
     core_err e = ridge_sample_with_profile(&s, m, prof, &st->tmpl[use]);
@@ -354,6 +377,7 @@ static bool feasible(const fit_state *st, const float v[FIT_PARAMS_MAX], pose *p
     for (uint32_t p = 0; p < FIT_PARAM_COUNT; p++)
         if (!fm_isfinite(v[p])) return false;
     if (!(v[FIT_W] > 0.0f) || v[FIT_A] < RIDGE_A_OVER_W_MIN * v[FIT_W] || !(v[FIT_LEN] > 0.0f)) return false;
+    if (!(v[FIT_S] >= 0.0f && v[FIT_S] <= 1.0f)) return false;
     fit_pose_of(&st->ref, v, ps);
     for (uint32_t i = 0; i < 3u; i++) {
         float margin = 0.25f * st->extent;
@@ -369,7 +393,7 @@ core_err fit_footprint_evidence(fit_state *st, const float v[FIT_PARAMS_MAX], fi
     pose ps;
     if (!feasible(st, v, &ps)) return CORE_OK;
     if (!footprint_covers(st, &ps, v)) footprint_gather(st, &ps, v);
-    profile_scale(st, v[FIT_H], v[FIT_W]);
+    profile_scale(st, v[FIT_H], v[FIT_W], v[FIT_S]);
     const bins *b = st->scan;
     float half_len = 0.5f * v[FIT_LEN], half_a = 0.5f * v[FIT_A], w = v[FIT_W], cap = st->ls_cap;
     float L2 = half_len > 0.0f ? 2.0f * half_len * half_len : 1.0f;
@@ -399,6 +423,8 @@ core_err fit_footprint_evidence(fit_state *st, const float v[FIT_PARAMS_MAX], fi
 // Relative steps of the forward differences in h and w (the profile model is rebuilt at h + dh, w + dw),
 // and the central-difference step of the rotation angles (radians).
 #define FIT_LM_DHW 1e-3f
+// Fullness step of its forward difference (the direct samplers at s and s + ds).
+#define FIT_LM_DS 0.01f
 #define FIT_LM_DANGLE 1e-3f
 
 core_err fit_footprint_normal_eq(fit_state *st, const float v[FIT_PARAMS_MAX], uint32_t np,
@@ -413,12 +439,17 @@ core_err fit_footprint_normal_eq(fit_state *st, const float v[FIT_PARAMS_MAX], u
     float hs = v[FIT_H] >= 0.0f ? 1.0f : -1.0f, ha = fm_absf(v[FIT_H]);
     float foot_lo = fm_maxf(FIT_FOOT_LO * ha, 3.0f * st->noise_sigma), foot_hi = FIT_FOOT_HI * ha;
     if (!footprint_covers(st, &ps, v)) footprint_gather(st, &ps, v);
-    profile_scale(st, v[FIT_H], v[FIT_W]);
-    bool need_h = false, need_w = false;
-    for (uint32_t k = 0; k < np; k++) need_h |= idx[k] == FIT_H, need_w |= idx[k] == FIT_W;
+    profile_scale(st, v[FIT_H], v[FIT_W], v[FIT_S]);
+    bool need_h = false, need_w = false, need_s = false;
+    for (uint32_t k = 0; k < np; k++) need_h |= idx[k] == FIT_H, need_w |= idx[k] == FIT_W, need_s |= idx[k] == FIT_S;
     float dh = FIT_LM_DHW * fm_maxf(ha, v[FIT_W]), dw = FIT_LM_DHW * v[FIT_W];
-    if (need_h) profile_build(st, &st->ps_dh, v[FIT_H] + dh, v[FIT_W]);
-    if (need_w) profile_build(st, &st->ps_dw, v[FIT_H], v[FIT_W] + dw);
+    float ds = v[FIT_S] + FIT_LM_DS <= 1.0f ? FIT_LM_DS : -FIT_LM_DS;
+    if (need_h) profile_build(st, &st->ps_dh, v[FIT_H] + dh, v[FIT_W], v[FIT_S], false);
+    if (need_w) profile_build(st, &st->ps_dw, v[FIT_H], v[FIT_W] + dw, v[FIT_S], false);
+    if (need_s) {
+        profile_build(st, &st->ps_ds, v[FIT_H], v[FIT_W], v[FIT_S] + ds, true);
+        profile_build(st, &st->ps_s0, v[FIT_H], v[FIT_W], v[FIT_S], true);
+    }
     // d(local point)/d(parameter): translations -row k of D; rotations G l with G = (dD/da)^T D.
     float D[9], G[3][9];
     geom_rotation_xyz(v[FIT_RX], v[FIT_RY], v[FIT_RZ], D);
@@ -472,6 +503,10 @@ core_err fit_footprint_normal_eq(fit_state *st, const float v[FIT_PARAMS_MAX], u
                 const fit_profile *pf = p == FIT_H ? &st->ps_dh : &st->ps_dw;
                 float ny, nz;
                 J[k] = (profile_nearest(pf, ly, lz, cap, &ny, &nz) - d) / (p == FIT_H ? dh : dw);
+            } else if (p == FIT_S) {
+                float ny, nz;
+                J[k] = (profile_nearest(&st->ps_ds, ly, lz, cap, &ny, &nz) -
+                        profile_nearest(&st->ps_s0, ly, lz, cap, &ny, &nz)) / ds;
             } else if (p == FIT_C1Y) {
                 J[k] = -gy * w1;
             } else if (p == FIT_C1Z) {

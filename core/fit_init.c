@@ -188,11 +188,11 @@ void fit_init_limits(fit_state *st) {
     float hs = fm_maxf(h, 0.05f * sf);
     float base[FIT_PARAM_COUNT] = {0.2f * sf, 0.1f * sf, 0.1f * fm_minf(sf, hs), 0.1f * sf / ha,
                                    0.1f * sf / hl, 0.1f * sf / hl, 0.1f * hs, 0.1f * w, 0.05f * a,
-                                   0.05f * sf, 0.05f * sf, 0.05f * sf, 0.05f * sf, 0.05f * len};
+                                   0.05f * sf, 0.05f * sf, 0.05f * sf, 0.05f * sf, 0.05f * len, 0.125f};
     float tl[FIT_PARAM_COUNT] = {10.0f * tol * sf, tol * sf, tol * fm_minf(sf, hs), tol * sf / ha,
                                  tol * sf / hl, tol * sf / hl, tol * hs, tol * w, 10.0f * tol * a,
                                  3.0f * tol * sf, 3.0f * tol * sf, 3.0f * tol * sf, 3.0f * tol * sf,
-                                 10.0f * tol * len};
+                                 10.0f * tol * len, 10.0f * tol};
     for (uint32_t p = 0; p < FIT_PARAM_COUNT; p++) {
         st->base_step[p] = base[p];
         st->base_tol[p] = tl[p];
@@ -223,6 +223,7 @@ void fit_init_limits(fit_state *st) {
     st->lo[FIT_A] = a * 0.5f, st->hi[FIT_A] = a * 2.0f;
     for (uint32_t p = FIT_C1Y; p <= FIT_C3Z; p++) st->lo[p] = -0.25f * len, st->hi[p] = 0.25f * len;
     st->lo[FIT_LEN] = 0.2f * len, st->hi[FIT_LEN] = 2.0f * len;
+    st->lo[FIT_S] = 0.0f, st->hi[FIT_S] = 1.0f;
 }
 
 void fit_init_naive(fit_state *st) {

@@ -14,9 +14,9 @@
 #include "fit_internal.h" // fit_lm_start, fit_lm_iterate, fit_footprint_normal_eq
 #include "fmath.h"        // fm_absf, fm_clampf, fm_maxf, fm_minf, fm_sqrtf
 
-// Parameters with derivatives (fit_footprint_normal_eq): the pose moves, h, w and the bend offsets.
+// Parameters with derivatives (fit_footprint_normal_eq): the pose moves, h, w, the bend offsets, fullness.
 #define FIT_LM_MASK                                                                                      \
-    (FIT_MASK_POSE | FIT_MASK_HW | FIT_BIT(FIT_C1Y) | FIT_BIT(FIT_C1Z) | FIT_BIT(FIT_C3Y) | FIT_BIT(FIT_C3Z))
+    (FIT_MASK_POSE | FIT_MASK_HW | FIT_BIT(FIT_C1Y) | FIT_BIT(FIT_C1Z) | FIT_BIT(FIT_C3Y) | FIT_BIT(FIT_C3Z) | FIT_BIT(FIT_S))
 // Normal-equation passes per stage (a stage normally converges in 3-6).
 #define FIT_LM_PASSES_MAX 24u
 // Passes the progress estimate counts as the Levenberg-Marquardt part of the stage.
@@ -110,6 +110,17 @@ int fit_lm_iterate(fit_state *st) {
     }
     const uint32_t np = mn->lm_np;
     float x[FIT_PARAMS_MAX];
+    // Fullness held at a bound it presses against (the cosine-like 0 for most ridges) leaves the
+    // system: a clamped step would no longer be the solution for the others, and every trial would
+    // fail. Its row and column are zeroed in the stored equations (it gets x = 0).
+    for (uint32_t k = 0; k < np; k++) {
+        uint32_t p = mn->lm_idx[k];
+        if (p != FIT_S) continue;
+        bool out = (mn->v[p] <= mn->lo[p] && mn->lm_b[k] > 0.0f) || (mn->v[p] >= mn->hi[p] && mn->lm_b[k] < 0.0f);
+        if (!out) continue;
+        for (uint32_t c = 0; c < np; c++) mn->lm_A[k * np + c] = 0.0f, mn->lm_A[c * np + k] = 0.0f;
+        mn->lm_b[k] = 0.0f;
+    }
     // A singular system at this damping: damp harder (no evaluation spent; bounded by LAMBDA_MAX).
     for (uint32_t tries = 0; !damped_solve(mn->lm_A, mn->lm_b, np, mn->lm_lambda, x); tries++) {
         mn->lm_lambda *= FIT_LM_LAMBDA_UP;

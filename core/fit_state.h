@@ -51,7 +51,8 @@ typedef struct fit_minimiser {
 // and a uniform-in-y table of the segment under each of RIDGE_PROFILE_SAMPLES_MAX cells.
 typedef struct fit_profile {
     bool valid;
-    float h, w;                 // the (h, w) it was built for
+    float h, w, s;              // the (h, w, fullness) it was built for
+    bool direct;                // built by the direct sampler (fit_cost.c) even at s == 0
     uint32_t n;                 // vertices
     float y[RIDGE_PROFILE_SAMPLES_MAX], z[RIDGE_PROFILE_SAMPLES_MAX];
     float ey[RIDGE_PROFILE_SAMPLES_MAX], ez[RIDGE_PROFILE_SAMPLES_MAX], il2[RIDGE_PROFILE_SAMPLES_MAX];
@@ -120,7 +121,9 @@ typedef struct fit_state {
     // more at h + dh and w + dw for the least squares' derivatives (fit_footprint_normal_eq).
     uint32_t unit_n;
     float unit_y[RIDGE_PROFILE_SAMPLES_MAX], unit_z[RIDGE_PROFILE_SAMPLES_MAX];
-    fit_profile ps, ps_dh, ps_dw;
+    // ps_ds at s + ds (or s - ds near 1) and ps_s0 at s itself by the direct sampler, for the fullness
+    // derivative (at s == 0 the unit bump and the direct sampler differ by their discretisation).
+    fit_profile ps, ps_dh, ps_dw, ps_ds, ps_s0;
     float ls_cap;                // cap of the least-squares residuals (outliers): from noise and spacing
 
     // Initialisation scratch: binned profile.

@@ -26,6 +26,7 @@ void ridge_shape_straight(ridge_shape *s, float h, float w, float a, float len) 
     s->h = h;
     s->w = w;
     s->a = a;
+    s->s = 0.0f;
     for (uint32_t i = 0u; i < 3u; i++) {
         s->c1[i] = 0.0f;
         s->c2[i] = 0.0f;
@@ -171,7 +172,7 @@ static void bezier_to_power(const float b[SPLINE_ORDER], float a[SPLINE_ORDER]) 
 }
 
 static void profile_line_init(profile_line *pl, const ridge_shape *s) {
-    ridge_profile_controls(s->h, s->w, s->a, pl->cy, pl->cz);
+    ridge_profile_controls_full(s->h, s->w, s->a, s->s, pl->cy, pl->cz);
     for (uint32_t k = 0u; k < PROFILE_SPANS; k++) {
         float b[SPLINE_ORDER];
         spline_span_bezier(pl->cy, RIDGE_PROFILE_CPS, k, b);
@@ -280,7 +281,9 @@ static core_err shape_check(const ridge_shape *s) {
     for (uint32_t k = 0u; k < 3u; k++)
         for (uint32_t c = 0u; c < 3u; c++)
             if (!fm_isfinite(v[k][c])) return CORE_ERR_NAN;
+    if (!fm_isfinite(s->s)) return CORE_ERR_NAN;
     if (!(s->w > 0.0f) || !(s->a >= RIDGE_A_OVER_W_MIN * s->w) || s->tip_r < 0.0f) return CORE_ERR_ARG;
+    if (!(s->s >= 0.0f && s->s <= 1.0f)) return CORE_ERR_ARG;
     if (s->probe != RIDGE_PROBE_SURFACE && s->probe != RIDGE_PROBE_CENTRES && s->probe != RIDGE_PROBE_VERTICAL)
         return CORE_ERR_ARG;
     return CORE_OK;
@@ -294,7 +297,7 @@ static int profile_reusable(const ridge_shape *s, const ridge_template *prof) {
     if (!prof || s->probe == RIDGE_PROBE_SURFACE || !(s->tip_r > 0.0f)) return 0;
     if (prof->prof_n < 2u || prof->prof_n > RIDGE_PROFILE_SAMPLES_MAX) return 0;
     return prof->prof_probe == s->probe && prof->prof_key[0] == s->h && prof->prof_key[1] == s->w &&
-           prof->prof_key[2] == s->a && prof->prof_key[3] == s->tip_r;
+           prof->prof_key[2] == s->a && prof->prof_key[3] == s->tip_r && prof->prof_key[4] == s->s;
 }
 
 core_err ridge_sample(const ridge_shape *s, uint32_t m, ridge_template *t) {
@@ -408,7 +411,7 @@ core_err ridge_sample_with_profile(const ridge_shape *s, uint32_t m, const ridge
     t->prof_len = prof_len;
     t->traj_len = traj_len;
     t->rows = rows;
-    t->prof_key[0] = s->h, t->prof_key[1] = s->w, t->prof_key[2] = s->a, t->prof_key[3] = s->tip_r;
+    t->prof_key[0] = s->h, t->prof_key[1] = s->w, t->prof_key[2] = s->a, t->prof_key[3] = s->tip_r, t->prof_key[4] = s->s;
     t->prof_probe = s->probe;
     return CORE_OK;
 }

@@ -33,6 +33,9 @@ typedef struct ridge_shape {
     float w;        // profile width parameter (mm), > 0; chosen so that the measured FWHM equals w for
                     // the undilated B-spline profile
     float a;        // total width across (mm), >= RIDGE_A_OVER_W_MIN * w
+    float s;        // fullness in [0, 1]: 0 the cosine-like bump (FWHM exactly w), 1 a semicircle-like
+                    // bump (a bead); between, the control points morph linearly and the FWHM is
+                    // only about w (ridge_measure gives it). ridge_shape_straight sets 0.
     float c1[3];    // trajectory points in the local frame; c2 is the middle (usually the origin)
     float c2[3];
     float c3[3];
@@ -56,7 +59,7 @@ typedef struct ridge_template {
     uint32_t prof_n;                     // dense polyline of the swept (possibly dilated) profile
     float prof_y[RIDGE_PROFILE_SAMPLES_MAX];
     float prof_z[RIDGE_PROFILE_SAMPLES_MAX];
-    float prof_key[4];                   // h, w, a, tip_r the profile was made for (ridge_sample_with_profile)
+    float prof_key[5];                   // h, w, a, tip_r, s the profile was made for (ridge_sample_with_profile)
     ridge_probe prof_probe;
 } ridge_template;
 
@@ -66,7 +69,7 @@ typedef struct ridge_template {
 // a straight ridge, the same surface area (area / m). weight[i] = |S_u x S_v| du dv at the point.
 // Deterministic; never resamples on a pose change (that is geom_apply's job).
 // @retval CORE_OK
-// @retval CORE_ERR_ARG       NULL, m == 0, w <= 0, a < RIDGE_A_OVER_W_MIN * w, tip_r < 0, probe not
+// @retval CORE_ERR_ARG       NULL, m == 0, w <= 0, a < RIDGE_A_OVER_W_MIN * w, tip_r < 0, s outside [0, 1], probe not
 //                            one of ridge_probe, coincident trajectory points, a trajectory that
 //                            nearly stops (cusp) or turns within RIDGE_TANGENT_Z_MAX of local z
 // @retval CORE_ERR_NAN       a parameter is not finite
@@ -103,6 +106,12 @@ core_err ridge_measure_controls(const float cy[RIDGE_PROFILE_CPS], const float c
 // |y| >= 1.031 w. No checks: ridge_sample validates.
 void ridge_profile_controls(float h, float w, float a, float cy[RIDGE_PROFILE_CPS],
                             float cz[RIDGE_PROFILE_CPS]);
+// The same with fullness s (ridge_shape.s, in [0, 1]; 0 is exactly ridge_profile_controls): the
+// four bump points on each side move linearly in towards a semicircle-like set and the shoulder
+// rises; the outer three stay at z = 0 (the curve is still exactly flat for |y| >= 1.031 w, whatever
+// a) and the centre still makes the crest exactly h.
+void ridge_profile_controls_full(float h, float w, float a, float s, float cy[RIDGE_PROFILE_CPS],
+                                 float cz[RIDGE_PROFILE_CPS]);
 
 // Upper envelope of a ball of radius r rolled over a profile polyline (y non-decreasing; beyond its
 // ends the base continues flat): z_env(y) = max over the polyline (every point of every segment, not

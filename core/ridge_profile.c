@@ -14,22 +14,38 @@
 static const float PROFILE_Y_OVER_W[4] = {1.077872607f, 1.047931701f, 0.898227172f, 0.643729473f};
 #define PROFILE_SHOULDER_OVER_H 0.214f
 
+// The full end of the fullness morph (s = 1): the bump points' y as multiples of w and the shoulder
+// as a fraction of h that a least-squares fit (once, offline; the three outer bump points kept at
+// z = 0 so the wings stay exactly flat whatever a) puts closest to a semicircle of radius h on the
+// base: rms distance 0.011 h, FWHM within 0.1% of w. The cusp-like cluster at 0.586 w makes the
+// bead's steep foot.
+static const float PROFILE_FULL_Y_OVER_W[4] = {0.647362f, 0.585792f, 0.585697f, 0.503490f};
+#define PROFILE_FULL_SHOULDER_OVER_H 0.717581f
+
 void ridge_profile_controls(float h, float w, float a, float cy[RIDGE_PROFILE_CPS],
                             float cz[RIDGE_PROFILE_CPS]) {
+    ridge_profile_controls_full(h, w, a, 0.0f, cy, cz);
+}
+
+void ridge_profile_controls_full(float h, float w, float a, float s, float cy[RIDGE_PROFILE_CPS],
+                                 float cz[RIDGE_PROFILE_CPS]) {
     const uint32_t mid = RIDGE_PROFILE_CPS / 2u; // 5
+    const float q = 1.0f - s;
     cy[0] = -0.5f * a;
     cy[RIDGE_PROFILE_CPS - 1u] = 0.5f * a;
     cz[0] = 0.0f;
     cz[RIDGE_PROFILE_CPS - 1u] = 0.0f;
     for (uint32_t i = 0u; i < 4u; i++) {
-        cy[1u + i] = -w * PROFILE_Y_OVER_W[i];
-        cy[RIDGE_PROFILE_CPS - 2u - i] = w * PROFILE_Y_OVER_W[i];
+        // s == 0 takes the cosine-like table as it is (bit-identical to the shape before the morph).
+        float yw = s == 0.0f ? PROFILE_Y_OVER_W[i] : q * PROFILE_Y_OVER_W[i] + s * PROFILE_FULL_Y_OVER_W[i];
+        cy[1u + i] = -w * yw;
+        cy[RIDGE_PROFILE_CPS - 2u - i] = w * yw;
         cz[1u + i] = 0.0f;
         cz[RIDGE_PROFILE_CPS - 2u - i] = 0.0f;
     }
     // Shoulders, then the centre value that puts the curve at the middle knot exactly at h:
     // z(1/2) = (z4 + 4 z5 + z6) / 6 (uniform interior basis 1/6, 4/6, 1/6).
-    float zs = PROFILE_SHOULDER_OVER_H * h;
+    float zs = (s == 0.0f ? PROFILE_SHOULDER_OVER_H : q * PROFILE_SHOULDER_OVER_H + s * PROFILE_FULL_SHOULDER_OVER_H) * h;
     cz[mid - 1u] = zs;
     cz[mid + 1u] = zs;
     cz[mid] = (6.0f * h - 2.0f * zs) / 4.0f;
@@ -137,7 +153,7 @@ core_err ridge_measure(const ridge_shape *s, float *h_out, float *w_out) {
     if (s->h == 0.0f) return CORE_ERR_DEGENERATE;
     float cy[RIDGE_PROFILE_CPS], cz[RIDGE_PROFILE_CPS];
     // The bump does not depend on a (only the flat wings do): measure with the narrowest legal a.
-    ridge_profile_controls(s->h, s->w, RIDGE_A_OVER_W_MIN * s->w, cy, cz);
+    ridge_profile_controls_full(s->h, s->w, RIDGE_A_OVER_W_MIN * s->w, s->s, cy, cz);
     return ridge_measure_controls(cy, cz, h_out, w_out);
 }
 

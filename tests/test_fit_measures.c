@@ -30,6 +30,7 @@ static int brute_from_params(const fit_result *r, const fit_config *c, brute_mea
     const fit_params *p = &r->params;
     ridge_shape s;
     ridge_shape_straight(&s, p->h, p->w, p->a, p->len);
+    s.s = p->s;
     s.c1[1] = p->c1[0], s.c1[2] = p->c1[1];
     s.c3[1] = p->c3[0], s.c3[2] = p->c3[1];
     s.probe = c->probe;
