@@ -22,7 +22,8 @@
 //    the other by the stripe pattern): 7% + 0.02 mm, offset 0.07 mm (a known weakness, see below);
 //  - random in-plane angles and random 3D part poses (grid-oblique sampling): 3% + 0.02 mm, offset 0.05 mm;
 //  - curved bases (the base is a quadric, the template's base a plane): 5% + 0.02 mm, offset 10% of w;
-//  - the trapezoid (flat top: outside the template family, biased by construction): 12% + 0.03 mm.
+//  - the trapezoid (flat top: outside the template family, biased by construction): 12% + 0.03 mm;
+//  - the semicircular bead (reached through the profile fullness, FIT_S): 3%.
 typedef struct tol {
     double rel, abs_mm, offset_mm;
 } tol;
@@ -30,6 +31,8 @@ typedef struct tol {
 static tol tol_of(const char *label) {
     static const char *const tight[] = {"replica_cmm", "bspline", "cosine", "posed", "groove", 0};
     if (strstr(label, "trapezoid")) return (tol){0.12, 0.03, 0.05};
+    // The semicircular bead needs the profile's fullness (FIT_S): without it w came out 25% narrow.
+    if (strstr(label, "bead")) return (tol){0.03, 0.0, 0.05};
     if (strstr(label, "laser seed")) return (tol){0.07, 0.02, 0.07};
     if (!strncmp(label, "random", 6)) return (tol){0.03, 0.02, 0.05};
     if (strstr(label, "curved") || strstr(label, "dish")) return (tol){0.05, 0.02, 0.27};
@@ -81,7 +84,7 @@ static void check_fit(const char *label, const synth_spec *s, fit_config *c, int
 static void auto_accuracy_table(void) {
     static const char *const cases[] = {"replica_cmm_region", "bspline", "cosine", "trapezoid", "gaussian", "angled",
                                         "posed", "tilted", "curved", "dish", "groove", "twin", "noisy",
-                                        "replica_cmm_full", "probe"};
+                                        "replica_cmm_full", "probe", "bead"};
     printf("  accuracy table (auto; fitted/true, errors in mm and degrees)\n");
     for (unsigned i = 0; i < sizeof cases / sizeof cases[0]; i++) {
         synth_spec s;
