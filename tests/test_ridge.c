@@ -9,7 +9,8 @@
 // the ball envelope equals the analytic offset of a semicircle and a brute-force envelope of the
 // reference curve, equals a brute-force max over the vertices and segments of any polyline (folds,
 // walls, gaps), is >= profile + r, vertical mode is envelope - r; sampling with a reused profile equals
-// sampling afresh; bad arguments give their codes;
+// sampling afresh; fullness s = 0 is the default bump exactly and s = 1 a near semicircle; bad
+// arguments give their codes;
 // M(T, S) is invariant under a common rigid motion (with core/bins + core/dist); sampling time.
 #include <math.h>           // sqrt, fabs
 #include <stdlib.h>         // rand
@@ -639,6 +640,50 @@ static void m_invariant_under_rigid_motion(void) {
     CHECK_NEAR(d1.H, d0.H, 1e-4);
 }
 
+// Fullness s (ridge_shape.s): 0 is the cosine-like bump bit for bit; the outer bump points stay on the
+// base for every s (flat wings); s = 1 is close to a semicircle of radius h (its FWHM sqrt(3) h): every
+// point of the sampled profile within 0.02 h of the circle-on-base, FWHM within 0.5%, crest exactly h;
+// s outside [0, 1] or not finite is refused.
+static void fullness_morph(void) {
+    float cy0[RIDGE_PROFILE_CPS], cz0[RIDGE_PROFILE_CPS], cy[RIDGE_PROFILE_CPS], cz[RIDGE_PROFILE_CPS];
+    ridge_profile_controls(2.1f, 2.7f, 10.0f, cy0, cz0);
+    ridge_profile_controls_full(2.1f, 2.7f, 10.0f, 0.0f, cy, cz);
+    CHECK(memcmp(cy0, cy, sizeof cy) == 0 && memcmp(cz0, cz, sizeof cz) == 0);
+    const float ss[] = {0.25f, 0.5f, 0.75f, 1.0f};
+    for (int i = 0; i < 4; i++) {
+        ridge_profile_controls_full(2.1f, 2.7f, 10.0f, ss[i], cy, cz);
+        for (int k = 1; k <= 3; k++) CHECK(cz[k] == 0.0f && cz[RIDGE_PROFILE_CPS - 1 - k] == 0.0f);
+        for (unsigned k = 1; k < RIDGE_PROFILE_CPS; k++) CHECK(cy[k] >= cy[k - 1]);
+        // The crest at the middle knot: (z4 + 4 z5 + z6) / 6 = h.
+        CHECK_NEAR((cz[4] + 4.0 * cz[5] + cz[6]) / 6.0, 2.1, 1e-5);
+    }
+    const float h = 1.5f, w = (float)(sqrt(3.0) * 1.5);
+    ridge_shape s;
+    ridge_shape_straight(&s, h, w, 3.0f * w, 10.0f);
+    s.s = 1.0f;
+    float hm, wm;
+    CHECK(ridge_measure(&s, &hm, &wm) == CORE_OK);
+    CHECK_NEAR(hm, h, 1e-4 * h);
+    CHECK_NEAR(wm, w, 0.005 * w);
+    CHECK(ridge_sample(&s, 64, &T1) == CORE_OK);
+    double worst = 0.0;
+    for (uint32_t k = 0; k < T1.prof_n; k++) {
+        double y = T1.prof_y[k], z = T1.prof_z[k];
+        double dc = fabs(sqrt(y * y + z * z) - h);           // to the circle
+        double db = fabs(y) >= h ? fabs(z) : 1e9;           // to the base beside it
+        double d = dc < db ? dc : db;
+        if (d > worst) worst = d;
+    }
+    printf("  s = 1: FWHM %.4f (semicircle %.4f), worst distance to the semicircle %.4f h\n", wm, w, worst / h);
+    CHECK(worst < 0.02 * h);
+    s.s = -0.01f;
+    CHECK(ridge_sample(&s, 64, &T1) == CORE_ERR_ARG);
+    s.s = 1.01f;
+    CHECK(ridge_sample(&s, 64, &T1) == CORE_ERR_ARG);
+    s.s = NAN;
+    CHECK(ridge_sample(&s, 64, &T1) == CORE_ERR_NAN);
+}
+
 int main(void) {
     RUN(measure_equals_build);
     RUN(measure_on_sampled_polyline);
@@ -652,6 +697,7 @@ int main(void) {
     RUN(dilated_template_matches_brute_envelope);
     RUN(dilation_equals_brute_force_any_polyline);
     RUN(sample_with_profile_equals_sample);
+    RUN(fullness_morph);
     RUN(bad_arguments);
     RUN(m_invariant_under_rigid_motion);
     CHECK_EXIT();
