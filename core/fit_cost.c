@@ -64,9 +64,11 @@ static bool intrinsics_equal(const float a[FIT_PARAMS_MAX], const float b[FIT_PA
     return true;
 }
 
-// The footprint residuals' profile model. The undilated profile of (h, w) is the unit bump (h = w = 1,
-// sampled once by fit_profile_init) scaled by w across and h up, with the flat base z = 0 beyond it
-// (ridge.h: the curve is exactly z = 0 for |y| >= 1.031 w, whatever a), so a change of h or w costs a
+// The footprint residuals' profile model. The undilated profile of (h, w) at the default fullness
+// s = 0 is the unit bump (h = w = 1, sampled once by fit_profile_init) scaled by w across and h up (a
+// fuller bump, s > 0, is sampled from its control points by unit_direct below, scaled the same way),
+// with the flat base z = 0 beyond it (ridge.h: the curve is exactly z = 0 for |y| >= 1.031 w, whatever
+// a), so a change of h or w costs a
 // rescale of a short polyline (and, for a ball tip, its envelope by ridge_profile_dilate), never a
 // template sample. Every FIT_UNIT_STRIDE-th vertex of the sampler's dense polyline is kept: the chord
 // error of the coarser line is below 1e-3 of the bump's width, far under any fit tolerance, and the

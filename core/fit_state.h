@@ -116,9 +116,10 @@ typedef struct fit_state {
     bool fp_valid;
     fit_evidence evidence;       // of the last finalise (the no-ridge decision)
 
-    // Profile model of the footprint residuals (fit_cost.c): the unit bump (h = w = 1, undilated,
-    // sampled once by fit_begin), the probed profile of the current (h, w) built from it, and two
-    // more at h + dh and w + dw for the least squares' derivatives (fit_footprint_normal_eq).
+    // Profile model of the footprint residuals (fit_cost.c): the unit bump (h = w = 1, s = 0, undilated,
+    // sampled once by fit_begin), the probed profile of the current (h, w, s) built from it (s > 0:
+    // sampled from the control points), and two more at h + dh and w + dw for the least squares'
+    // derivatives (fit_footprint_normal_eq).
     uint32_t unit_n;
     float unit_y[RIDGE_PROFILE_SAMPLES_MAX], unit_z[RIDGE_PROFILE_SAMPLES_MAX];
     // ps_ds at s + ds (or s - ds near 1) and ps_s0 at s itself by the direct sampler, for the fullness

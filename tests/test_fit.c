@@ -539,7 +539,8 @@ static void refinement_stage_is_short(void) {
 
 // White box (core/fit_internal.h): the least squares' normal equations. Away from the optimum the
 // gradient b = sum J r must match central differences of the objective (sum r^2 / 2 over the footprint)
-// for the pose moves, h, w and the bend; a wrong chain rule (sign, rotation, bend weight) shows at once.
+// for the pose moves, h, w, the bend and the fullness; a wrong chain rule (sign, rotation, bend weight)
+// shows at once.
 static void normal_equations_gradient(void) {
     synth_truth t;
     fit_result r;
@@ -550,11 +551,12 @@ static void normal_equations_gradient(void) {
     // Off the optimum by a few tolerances in every direction.
     v[FIT_TY] += 0.05f, v[FIT_TZ] -= 0.03f, v[FIT_RX] += 0.004f, v[FIT_RY] -= 0.002f, v[FIT_RZ] += 0.003f;
     v[FIT_H] *= 1.04f, v[FIT_W] *= 0.97f, v[FIT_C1Z] += 0.05f, v[FIT_C3Y] -= 0.05f;
+    v[FIT_S] = 0.3f; // fullness away from its bounds (its derivative is a forward difference of 0.01)
     st->stage_sub = st->sub_n;
-    const uint8_t idx[FIT_PARAMS_MAX] = {FIT_TY, FIT_TZ, FIT_RX, FIT_RY, FIT_RZ, FIT_H, FIT_W, FIT_C1Z, FIT_C3Y};
+    const uint8_t idx[FIT_PARAMS_MAX] = {FIT_TY, FIT_TZ, FIT_RX, FIT_RY, FIT_RZ, FIT_H, FIT_W, FIT_C1Z, FIT_C3Y, FIT_S};
     // Small steps: the footprint's point set (foot band, windows) changes with v, and a point crossing
     // a band edge makes a jump the Gauss-Newton model leaves out; at these steps few cross.
-    const float step[] = {2e-5f, 2e-5f, 2e-6f, 2e-6f, 2e-6f, 2e-5f, 2e-5f, 2e-5f, 2e-5f};
+    const float step[] = {2e-5f, 2e-5f, 2e-6f, 2e-6f, 2e-6f, 2e-5f, 2e-5f, 2e-5f, 2e-5f, 2e-5f};
     const uint32_t np = sizeof step / sizeof step[0];
     float A[FIT_PARAMS_MAX * FIT_PARAMS_MAX], b[FIT_PARAMS_MAX];
     CHECK(fit_footprint_normal_eq(st, v, np, idx, A, b) == CORE_OK);
