@@ -15,6 +15,7 @@
 #include <time.h>          // clock_gettime
 #include <unistd.h>        // fork, execl
 #include <modbus.h>        // modbus_new_tcp
+#include "../core/config.h" // TEMPLATE_POINTS_MAX
 #include "../board/regmap.h" // REG_*
 #include "check.h"         // RUN, CHECK
 
@@ -193,14 +194,21 @@ static void test_fit_busy_and_latency(void) {
         return;
     CHECK(upload_all(m) == 0);
     set_vertical_probe(m);
+    // The largest template and a tight tolerance make this fit last tens of ms (a default fit takes a few),
+    // so the refusals below meet a running fit even on a loaded machine; the destructive request
+    // (CLEAR_POINTS) goes first, right after START.
+    uint16_t big_m[2] = {0, (uint16_t)TEMPLATE_POINTS_MAX}, tight[2];
+    reg_put_f32(tight, 1e-6f);
+    CHECK(modbus_write_registers(m, REG_P_M, 2, big_m) == 2);
+    CHECK(modbus_write_registers(m, REG_P_TOL, 2, tight) == 2);
     uint16_t rseq0 = reg(m, REG_STATUS_RESULT_SEQ), st[20], p[2];
     CHECK(cmd(m, CMD_START_FIT) == 2);
+    CHECK(exception_of(cmd(m2, CMD_CLEAR_POINTS)) == 6);
+    CHECK(exception_of(cmd(m2, CMD_START_FIT)) == 6);
+    CHECK(exception_of(batch(m2, (uint16_t)(reg(m2, REG_BATCH_SEQ) + 1u), 0, 1)) == 6);
     reg_put_f32(p, 2.0f);
     CHECK(exception_of(modbus_write_registers(m, REG_P_H_NOM, 2, p)) == 6);
     CHECK(reg(m, REG_ERROR_CODE) == ERR_BUSY);
-    CHECK(exception_of(batch(m2, (uint16_t)(reg(m2, REG_BATCH_SEQ) + 1u), 0, 1)) == 6);
-    CHECK(exception_of(cmd(m2, CMD_CLEAR_POINTS)) == 6);
-    CHECK(exception_of(cmd(m2, CMD_START_FIT)) == 6);
     // The answer time is sampled over several fits of the same points (a fit takes only milliseconds,
     // and the checks above already used part of the first): START again after each DONE until enough
     // answers were timed while FITTING.
