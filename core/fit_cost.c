@@ -248,6 +248,45 @@ static inline void to_local(const pose *p, const float q[3], float out[3]) {
     out[2] = R[2] * d0 + R[5] * d1 + R[8] * d2;
 }
 
+// The template's footprint in its bent local frame, shared by every footprint loop so they select the
+// same points: |x| <= len/2 and |y - bend(x)| <= a/2, the bend being the trajectory offset
+// w1(x) c1 + w3(x) c3 with w1 = x (x - len/2) / L2, w3 = x (x + len/2) / L2 (L2 = len^2 / 2), i.e.
+// (q2 x + q1) x per coordinate.
+typedef struct footprint_frame {
+    float half_len, half_a, L2;
+    float qy2, qy1, qz2, qz1;
+} footprint_frame;
+
+static void footprint_frame_of(const float v[FIT_PARAMS_MAX], footprint_frame *f) {
+    f->half_len = 0.5f * v[FIT_LEN], f->half_a = 0.5f * v[FIT_A];
+    f->L2 = f->half_len > 0.0f ? 2.0f * f->half_len * f->half_len : 1.0f;
+    float iL2 = 1.0f / f->L2;
+    f->qy2 = (v[FIT_C1Y] + v[FIT_C3Y]) * iL2, f->qy1 = f->half_len * (v[FIT_C3Y] - v[FIT_C1Y]) * iL2;
+    f->qz2 = (v[FIT_C1Z] + v[FIT_C3Z]) * iL2, f->qz1 = f->half_len * (v[FIT_C3Z] - v[FIT_C1Z]) * iL2;
+}
+
+// Scan point i in the local frame (l) and across the trajectory (*ly, *lz: from the bent centre line);
+// false when it is not under the template.
+static inline bool footprint_local(const footprint_frame *f, const pose *ps, const bins *b, uint32_t i, float l[3],
+                                   float *ly, float *lz) {
+    float q[3] = {b->x[i], b->y[i], b->z[i]};
+    to_local(ps, q, l);
+    if (fm_absf(l[0]) > f->half_len) return false;
+    *ly = l[1] - (f->qy2 * l[0] + f->qy1) * l[0];
+    *lz = l[2] - (f->qz2 * l[0] + f->qz1) * l[0];
+    return fm_absf(*ly) <= f->half_a;
+}
+
+// The least squares' foot band: data between *lo and *hi above the base (towards the crest, *hs the
+// crest's side) is left out, since profile families differ most there (soft or sharp feet) and neither
+// the crest height nor the FWHM depends on it; base, flanks and crest remain.
+static void foot_band(const fit_state *st, const float v[FIT_PARAMS_MAX], float *hs, float *lo, float *hi) {
+    float ha = fm_absf(v[FIT_H]);
+    *hs = v[FIT_H] >= 0.0f ? 1.0f : -1.0f;
+    *lo = fm_maxf(FIT_FOOT_LO * ha, 3.0f * st->noise_sigma);
+    *hi = FIT_FOOT_HI * ha;
+}
+
 // Collects the subset points near the template at pose ps (within a margin of its footprint) into
 // st->fp_idx, decimated by a stride when more than FIT_FOOTPRINT_MAX lie there, and remembers the pose.
 static void footprint_gather(fit_state *st, const pose *ps, const float v[FIT_PARAMS_MAX]) {
@@ -297,38 +336,25 @@ static bool footprint_covers(const fit_state *st, const pose *ps, const float v[
 // scan point under it scores the cap.
 static float footprint_term(fit_state *st, const pose *ps, const float v[FIT_PARAMS_MAX], uint32_t nsub,
                             bool squared, float cap, uint32_t *count_out) {
-    // Least squares (squared): the foot band of the data, between foot_lo and foot_hi above the base
-    // (towards the crest), is left out: there profile families differ most (soft or sharp feet),
-    // and neither the crest height nor the FWHM depends on it; base, flanks and crest remain.
-    float hs = v[FIT_H] >= 0.0f ? 1.0f : -1.0f, ha = fm_absf(v[FIT_H]);
-    float foot_lo = fm_maxf(FIT_FOOT_LO * ha, 3.0f * st->noise_sigma), foot_hi = FIT_FOOT_HI * ha;
+    // Least squares (squared) leaves the foot band out; the plain mean keeps every point.
+    float hs, foot_lo, foot_hi;
+    foot_band(st, v, &hs, &foot_lo, &foot_hi);
     if (!squared) foot_lo = foot_hi = 0.0f;
     if (!footprint_covers(st, ps, v)) footprint_gather(st, ps, v);
     profile_scale(st, v[FIT_H], v[FIT_W], v[FIT_S]);
     const bins *b = st->scan;
-    float half_len = 0.5f * v[FIT_LEN], half_a = 0.5f * v[FIT_A];
-    float L2 = half_len > 0.0f ? 2.0f * half_len * half_len : 1.0f; // (len^2)/2
-    // Trajectory offset at x: w1(x) c1 + w3(x) c3 with w1 = x (x - len/2) / L2, w3 = x (x + len/2) / L2,
-    // i.e. (q2 x + q1) x per coordinate.
-    float iL2 = 1.0f / L2;
-    float qy2 = (v[FIT_C1Y] + v[FIT_C3Y]) * iL2, qy1 = half_len * (v[FIT_C3Y] - v[FIT_C1Y]) * iL2;
-    float qz2 = (v[FIT_C1Z] + v[FIT_C3Z]) * iL2, qz1 = half_len * (v[FIT_C3Z] - v[FIT_C1Z]) * iL2;
+    footprint_frame f;
+    footprint_frame_of(v, &f);
     uint32_t stride = st->sub_n / (nsub ? nsub : 1u);
     if (stride == 0u) stride = 1u;
     float sum = 0.0f;
     uint32_t count = 0;
     for (uint32_t j = 0; j < st->fp_n; j += stride) {
-        uint32_t i = st->fp_idx[j];
-        float q[3] = {b->x[i], b->y[i], b->z[i]}, l[3];
-        to_local(ps, q, l);
-        if (fm_absf(l[0]) > half_len) continue;
-        // Trajectory offset at l[0]: the quadratic through the ends' offsets and the origin.
-        float yc = (qy2 * l[0] + qy1) * l[0], zc = (qz2 * l[0] + qz1) * l[0];
-        float ly = l[1] - yc;
-        if (fm_absf(ly) > half_a) continue;
-        float zl = hs * (l[2] - zc);
+        float l[3], ly, lz;
+        if (!footprint_local(&f, ps, b, st->fp_idx[j], l, &ly, &lz)) continue;
+        float zl = hs * lz;
         if (zl > foot_lo && zl < foot_hi) continue;
-        float d = profile_distance(st, ly, l[2] - zc, cap);
+        float d = profile_distance(st, ly, lz, cap);
         sum += squared ? d * d : d;
         count++;
     }
@@ -397,19 +423,15 @@ core_err fit_footprint_evidence(fit_state *st, const float v[FIT_PARAMS_MAX], fi
     if (!footprint_covers(st, &ps, v)) footprint_gather(st, &ps, v);
     profile_scale(st, v[FIT_H], v[FIT_W], v[FIT_S]);
     const bins *b = st->scan;
-    float half_len = 0.5f * v[FIT_LEN], half_a = 0.5f * v[FIT_A], w = v[FIT_W], cap = st->ls_cap;
-    float L2 = half_len > 0.0f ? 2.0f * half_len * half_len : 1.0f;
+    float w = v[FIT_W], cap = st->ls_cap;
+    footprint_frame f;
+    footprint_frame_of(v, &f);
     float sf = 0.0f, sb = 0.0f;
     uint32_t count = 0;
     for (uint32_t j = 0; j < st->fp_n; j++) {
-        uint32_t i = st->fp_idx[j];
-        float q[3] = {b->x[i], b->y[i], b->z[i]}, l[3];
-        to_local(&ps, q, l);
-        if (fm_absf(l[0]) > half_len) continue;
-        float w1 = l[0] * (l[0] - half_len) / L2, w3 = l[0] * (l[0] + half_len) / L2;
-        float yc = w1 * v[FIT_C1Y] + w3 * v[FIT_C3Y], zc = w1 * v[FIT_C1Z] + w3 * v[FIT_C3Z];
-        float ly = l[1] - yc, lz = l[2] - zc, ay = fm_absf(ly);
-        if (ay > half_a) continue;
+        float l[3], ly, lz;
+        if (!footprint_local(&f, &ps, b, st->fp_idx[j], l, &ly, &lz)) continue;
+        float ay = fm_absf(ly);
         float df = profile_distance(st, ly, lz, cap), db = fm_minf(fm_absf(lz), cap);
         sf += df * df, sb += db * db;
         count++;
@@ -438,8 +460,8 @@ core_err fit_footprint_normal_eq(fit_state *st, const float v[FIT_PARAMS_MAX], u
     pose ps;
     if (!feasible(st, v, &ps)) return CORE_OK;
     // The point selection of footprint_term's least squares (same foot band, windows, stride, cap).
-    float hs = v[FIT_H] >= 0.0f ? 1.0f : -1.0f, ha = fm_absf(v[FIT_H]);
-    float foot_lo = fm_maxf(FIT_FOOT_LO * ha, 3.0f * st->noise_sigma), foot_hi = FIT_FOOT_HI * ha;
+    float hs, foot_lo, foot_hi, ha = fm_absf(v[FIT_H]);
+    foot_band(st, v, &hs, &foot_lo, &foot_hi);
     if (!footprint_covers(st, &ps, v)) footprint_gather(st, &ps, v);
     profile_scale(st, v[FIT_H], v[FIT_W], v[FIT_S]);
     bool need_h = false, need_w = false, need_s = false;
@@ -469,19 +491,17 @@ core_err fit_footprint_normal_eq(fit_state *st, const float v[FIT_PARAMS_MAX], u
             }
     }
     const bins *bn = st->scan;
-    float half_len = 0.5f * v[FIT_LEN], half_a = 0.5f * v[FIT_A], cap = st->ls_cap;
-    float L2 = half_len > 0.0f ? 2.0f * half_len * half_len : 1.0f;
+    float cap = st->ls_cap;
+    footprint_frame f;
+    footprint_frame_of(v, &f);
+    float half_len = f.half_len, L2 = f.L2;
     uint32_t stride = st->sub_n / (st->stage_sub ? st->stage_sub : 1u);
     if (stride == 0u) stride = 1u;
     for (uint32_t j = 0; j < st->fp_n; j += stride) {
-        uint32_t i = st->fp_idx[j];
-        float q[3] = {bn->x[i], bn->y[i], bn->z[i]}, l[3];
-        to_local(&ps, q, l);
-        if (fm_absf(l[0]) > half_len) continue;
+        float l[3], ly, lz;
+        if (!footprint_local(&f, &ps, bn, st->fp_idx[j], l, &ly, &lz)) continue;
+        // Bend weights at l[0], for the Jacobian only.
         float w1 = l[0] * (l[0] - half_len) / L2, w3 = l[0] * (l[0] + half_len) / L2;
-        float yc = w1 * v[FIT_C1Y] + w3 * v[FIT_C3Y], zc = w1 * v[FIT_C1Z] + w3 * v[FIT_C3Z];
-        float ly = l[1] - yc, lz = l[2] - zc;
-        if (fm_absf(ly) > half_a) continue;
         float zl = hs * lz;
         if (zl > foot_lo && zl < foot_hi) continue;
         float cy, cz, d = profile_nearest(&st->ps, ly, lz, cap, &cy, &cz);
