@@ -24,11 +24,9 @@ read -r want_H want_M < <(awk 'NR == FNR { if ($1 !~ /^#/) { sx[n] = $1; sy[n] =
         if (d < best) best = d } d = sqrt(best); s += d; m++; if (d > H) H = d }
     END { printf "%.9f %.9f\n", H, s / m }' "$tmp/scan.xyz" "$tmp/tmpl.xyz")
 
-json_num() { sed -n "s/.*\"$1\": \([-0-9.eE+]*\).*/\1/p"; }
-near() { awk -v a="$1" -v b="$2" -v t="$3" 'BEGIN { d = a - b; if (d < 0) d = -d; exit !(a != "" && d <= t) }'; }
 
 out=$("$bin" distance --template "$tmp/tmpl.xyz" --scan "$tmp/scan.xyz" --repeat 5 --json); rc=$?
-H=$(echo "$out" | json_num H); M=$(echo "$out" | json_num M)
+H=$(echo "$out" | json_num /dev/stdin H); M=$(echo "$out" | json_num /dev/stdin M)
 if [ $rc -eq 0 ] && near "$H" "$want_H" 1e-5 && near "$M" "$want_M" 1e-5 && echo "$out" | grep -q '"repeat": 5' \
     && echo "$out" | grep -q '"ns_per_eval": [0-9]' && echo "$out" | grep -q '"build_ns": [0-9]'; then
     it_pass distance_equals_brute_force
@@ -40,7 +38,7 @@ fi
 awk '$1 !~ /^#/ { printf "%.9f %.9f %.9f\n", $1 / 1000, $2 / 1000, $3 / 1000 }' "$tmp/scan.xyz" > "$tmp/scan_m.xyz"
 awk '$1 !~ /^#/ { printf "%.9f %.9f %.9f\n", $1 / 1000, $2 / 1000, $3 / 1000 }' "$tmp/tmpl.xyz" > "$tmp/tmpl_m.xyz"
 out=$("$bin" distance --template "$tmp/tmpl_m.xyz" --scan "$tmp/scan_m.xyz" --units m --json); rc=$?
-H=$(echo "$out" | json_num H); M=$(echo "$out" | json_num M)
+H=$(echo "$out" | json_num /dev/stdin H); M=$(echo "$out" | json_num /dev/stdin M)
 if [ $rc -eq 0 ] && near "$H" "$want_H" 2e-5 && near "$M" "$want_M" 2e-5 && echo "$out" | grep -q '"repeat": 1'; then
     it_pass distance_units_m
 else

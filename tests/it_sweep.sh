@@ -42,7 +42,6 @@ ticks() {
 # to_data TICKS PIXEL: the data value at a pixel from the first and last tick (a linear axis).
 to_data() { awk -v p="$2" 'NR == 1 { v0 = $1; p0 = $2 } { v1 = $1; p1 = $2 }
     END { if (NR < 2 || p1 == p0) exit 1; printf "%.9g\n", v0 + (p - p0) * (v1 - v0) / (p1 - p0) }' <<< "$1"; }
-near() { awk -v a="$1" -v b="$2" -v t="$3" 'BEGIN { d = a - b; if (d < 0) d = -d; exit !(a != "" && b != "" && d <= t) }'; }
 # nice_steps TICKS: 3-8 ticks, equally spaced by 1, 2 or 5 x 10^k.
 nice_steps() { awk 'NR > 1 { d = $1 - prev; if (NR == 2) s = d; else if (d - s > 1e-9 || s - d > 1e-9) bad = 1 }
     { prev = $1; n++ }

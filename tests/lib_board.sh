@@ -28,8 +28,5 @@ board_stop() {
     wait "$BOARD_PID"
     BOARD_RC=$?
 }
-# json_num FILE KEY: the number after "KEY": in a one-line JSON object.
-json_num() { sed -n "s/.*\"$2\": \([-0-9.eE+]*\).*/\1/p" "$1"; }
-json_str() { sed -n "s/.*\"$2\": \"\([^\"]*\)\".*/\1/p" "$1"; }
 # board_answers: the board still serves the identity block (mbpoll, a third-party client).
 board_answers() { mbpoll -m tcp -p "$BOARD_PORT" -0 -r 0 -c 2 -1 -q 127.0.0.1 2>/dev/null | grep -q '0x5246\|21062'; }

@@ -14,3 +14,9 @@ it_wait_for() {
         sleep 0.02
     done
 }
+# json_num FILE KEY / json_str FILE KEY: a number or string value from a one-line JSON object
+# (FILE may be /dev/stdin).
+json_num() { sed -n "s/.*\"$2\": \([-0-9.eE+]*\).*/\1/p" "$1"; }
+json_str() { sed -n "s/.*\"$2\": \"\([^\"]*\)\".*/\1/p" "$1"; }
+# near A B TOL: both numbers present and |A - B| <= TOL.
+near() { awk -v a="$1" -v b="$2" -v t="$3" 'BEGIN { d = a - b; if (d < 0) d = -d; exit !(a != "" && b != "" && d <= t) }'; }
