@@ -122,6 +122,10 @@ for x in ridgefit ridge-board ridge-sim; do
     v=$("$B/$x" --version) || ok=0
     case "$v" in "$x $ver (commit "*")") ;; *) ok=0; echo "  $x --version: $v" ;; esac
 done
+for sub in fit distance template info sweep synth log; do
+    v=$("$bin" $sub --version) || ok=0
+    case "$v" in "ridgefit $ver (commit "*")") ;; *) ok=0; echo "  ridgefit $sub --version: $v" ;; esac
+done
 commit=$("$bin" --version | sed -n 's/.*(commit \(.*\))$/\1/p')
 for f in "$tmp/r.json" "$tmp/e.json" "$tmp/tj.json" "$tmp/dj.json"; do
     [ "$(json_str "$f" version)" = "$ver" ] && [ "$(json_str "$f" commit)" = "$commit" ] || { ok=0; echo "  $f: $(cat "$f")"; }

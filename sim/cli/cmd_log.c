@@ -13,7 +13,7 @@
 #include "board/inspection_log.h" // inspection_log_open
 #include "board/result_json.h"    // result_json, result_view_of
 #include "sim/cli/cmd.h"          // cmd_log
-#include "sim/common/json_out.h"  // cli_fail, json_out_str
+#include "sim/common/json_out.h"  // cli_fail, cli_print_version, json_out_str
 
 typedef enum { OUT_TEXT, OUT_CSV, OUT_JSON } out_kind;
 
@@ -91,6 +91,9 @@ static int parse_args(int argc, char **argv, const char **dir, out_kind *k, uint
         const char *a = argv[i];
         if (!strcmp(a, "--help") || !strcmp(a, "-h")) {
             usage(stdout);
+            return 1;
+        } else if (!strcmp(a, "--version")) {
+            cli_print_version("ridgefit");
             return 1;
         } else if (!strcmp(a, "--csv")) {
             *k = OUT_CSV;

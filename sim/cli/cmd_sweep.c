@@ -18,6 +18,7 @@
 #include "hal/clock.h"              // clock_now_us
 #include "sim/scanio/scan_load.h"   // scan_load
 #include "sim/cli/svg_plot.h"       // svg_write_lines, svg_write_heat
+#include "sim/common/json_out.h" // cli_print_version
 
 #define SWEEP_N_MAX 201
 
@@ -147,6 +148,7 @@ int cmd_sweep(int argc, char **argv) {
     fit_options_default(&fo);
     for (int i = 1; i < argc; i++) {
         const char *a = argv[i], *v = i + 1 < argc ? argv[i + 1] : NULL;
+        if (!strcmp(a, "--version")) return cli_print_version("ridgefit"), 0;
         if (!strcmp(a, "--help") || !strcmp(a, "-h")) {
             printf("usage: ridgefit sweep SCAN --param P [--param2 Q] --range LO:HI:N [--range2 LO:HI:N]\n"
                    "         --csv FILE [--svg FILE] [--units mm|m] [--probe surface|centres|vertical --tip-r R]\n"

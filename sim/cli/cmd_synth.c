@@ -8,6 +8,7 @@
 #include "sim/cli/cmd.h"        // cmd_synth
 #include "sim/scanio/scan_io.h" // scan_write
 #include "sim/synth/synth.h"    // synth_generate
+#include "sim/common/json_out.h" // cli_print_version
 
 static void usage(FILE *f) {
     fprintf(f,
@@ -238,6 +239,7 @@ int cmd_synth(int argc, char **argv) {
             usage(stdout);
             return 0;
         }
+        if (!strcmp(argv[i], "--version")) return cli_print_version("ridgefit"), 0;
         if (!strcmp(argv[i], "--list")) return list_cases();
         if ((!strcmp(argv[i], "--case") || !strcmp(argv[i], "--seed") || !strcmp(argv[i], "--out") ||
              !strcmp(argv[i], "--format")) && i + 1 < argc) {

@@ -7,9 +7,9 @@
 #include <errno.h>                     // errno
 #include <jansson.h>                   // json_load_file, json_object_get
 #include <stdio.h>                     // fopen, fprintf
-#include <stdlib.h>                    // strtoul
 #include <string.h>                    // strcmp, strerror
 #include "core/ridge.h"                // ridge_template, ridge_probe
+#include "sim/cli/cli_args.h"           // cli_common_arg, cli_count_arg
 #include "sim/cli/cmd.h"               // cmd_template
 #include "sim/common/json_out.h"       // cli_fail, cli_wants_json, json_out_version
 #include "sim/common/template_build.h" // template_build
@@ -20,7 +20,7 @@ static double tpl_xyz[3u * TEMPLATE_POINTS_MAX];
 static int fail(int json, int status, const char *msg) { return cli_fail("ridgefit template", json, status, msg); }
 
 static void usage(FILE *f) {
-    fprintf(f, "usage: ridgefit template --from FIT.json --out T.xyz [--m N] [--json]\n"
+    fprintf(f, "usage: ridgefit template --from FIT.json --out T.xyz [--m N] [--json] [--version]\n"
                "  writes the points of the template `ridgefit fit --json` reported (its params, probe and\n"
                "  tip_r) in the scan frame (mm); --m N samples N points instead of the fit's m.\n");
 }
@@ -88,12 +88,13 @@ static int write_points(const char *path, const char *from, uint32_t n, char *ms
     return 0;
 }
 
-// --from, --out, --m into the pointers: 0, 2 (message in msg) or -1 (--help printed).
+// --from, --out, --m into the pointers: 0, 2 (message in msg) or -1 (--help or --version printed).
 static int parse(int argc, char **argv, const char **from, const char **out, uint32_t *m, char *msg, size_t n) {
     for (int i = 1; i < argc; i++) {
         const char *a = argv[i], *v = i + 1 < argc ? argv[i + 1] : NULL;
-        if (!strcmp(a, "--json")) continue;
-        if (!strcmp(a, "--help") || !strcmp(a, "-h")) return usage(stdout), -1;
+        cli_arg common = cli_common_arg(a, usage);
+        if (common == CLI_ARG_EXIT) return -1;
+        if (common == CLI_ARG_SKIP) continue;
         if (strcmp(a, "--from") && strcmp(a, "--out") && strcmp(a, "--m"))
             return snprintf(msg, n, a[0] == '-' ? "unknown option '%s'" : "unexpected argument '%s'", a), 2;
         if (!v) return snprintf(msg, n, "%s needs a value", a), 2;
@@ -101,10 +102,8 @@ static int parse(int argc, char **argv, const char **from, const char **out, uin
         if (!strcmp(a, "--from")) *from = v;
         else if (!strcmp(a, "--out")) *out = v;
         else {
-            char *end;
-            unsigned long k = strtoul(v, &end, 10);
-            if (*v < '1' || *v > '9' || *end || k > TEMPLATE_POINTS_MAX)
-                return snprintf(msg, n, "--m '%s': want an integer from 1 to %u", v, (unsigned)TEMPLATE_POINTS_MAX), 2;
+            unsigned long long k;
+            if (cli_count_arg(a, v, TEMPLATE_POINTS_MAX, &k, msg, n) != 0) return 2;
             *m = (uint32_t)k;
         }
     }

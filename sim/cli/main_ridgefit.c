@@ -39,10 +39,6 @@ int main(int argc, char **argv) {
         cli_print_version("ridgefit");
         return 0;
     }
-    if (!strcmp(argv[1], "--version")) {
-        cli_print_version("ridgefit");
-        return 0;
-    }
     for (size_t i = 0; i < sizeof subcommands / sizeof subcommands[0]; i++)
         if (!strcmp(argv[1], subcommands[i].name)) return subcommands[i].run(argc - 1, argv + 1);
     fprintf(stderr, "ridgefit: unknown command '%s'\n", argv[1]);
