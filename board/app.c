@@ -21,7 +21,6 @@ int app_init(const app_params *defaults, const app_io *io, uint64_t now_us, uint
     app.io = *io;
     app.boot_id = boot_id;
     app.hb_next_us = now_us + 1000000u;
-    app.slice_evals = 8;
     app.state = STATE_IDLE;
     cloud_reset(&app_cloud);
     return 0;
@@ -218,7 +217,7 @@ static void cycle_done_edge(void) {
     }
 }
 
-void app_step(uint64_t now_us, uint32_t slice_us) {
+void app_step(uint64_t now_us, uint32_t slice_us, const app_yield *y) {
     if (now_us >= app.hb_next_us) {
         app.heartbeat++;
         app.hb_next_us = now_us - app.hb_next_us > 1000000u ? now_us + 1000000u : app.hb_next_us + 1000000u;
@@ -229,7 +228,7 @@ void app_step(uint64_t now_us, uint32_t slice_us) {
     else if (app.state == STATE_FITTING && app.begin_pending)
         app_fit_begin(now_us, slice_us);
     else if (app.state == STATE_FITTING)
-        app_fit_slice(slice_us);
+        app_fit_slice(slice_us, y);
     outputs_update(now_us);
 }
 
@@ -242,9 +241,11 @@ void app_snapshot(app_counters *out) {
     out->error_code = app.error_code;
 }
 
-void app_slice_stats(uint32_t *slices, uint32_t *slice_us_max, uint32_t *slice_cpu_us_max, uint32_t *begin_us_max) {
-    *slices = app.slices;
-    *slice_us_max = app.slice_us_max;
-    *slice_cpu_us_max = app.slice_cpu_us_max;
-    *begin_us_max = app.begin_us_max;
+void app_slice_stats(app_slice_figures *out) {
+    out->slices = app.slices;
+    out->slice_us_max = app.slice_us_max;
+    out->slice_cpu_us_max = app.slice_cpu_us_max;
+    out->unit_us_max = app.unit_us_max;
+    out->slice_wait_us_max = app.slice_wait_us_max;
+    out->begin_us_max = app.begin_us_max;
 }

@@ -34,9 +34,16 @@ int app_read(void *ctx, int fc, uint16_t addr, uint16_t n, uint16_t *out);
 int app_write(void *ctx, int fc, uint16_t addr, uint16_t n, const uint16_t *values);
 void app_rejected(void *ctx, int fc, uint16_t addr, int exception);
 
-// One loop turn: heartbeat, the CYCLE_DONE input, outputs, and when fitting one slice of the fit of
-// about slice_us (the number of evaluations adapts to the measured cost).
-void app_step(uint64_t now_us, uint32_t slice_us);
+// Asked during a fit slice whether a request waits (true: the slice ends after the unit running, so
+// the loop answers it); pending may be NULL (slices then end by time alone).
+typedef struct app_yield {
+    bool (*pending)(void *ctx);
+    void *ctx;
+} app_yield;
+
+// One loop turn: heartbeat, the CYCLE_DONE input, outputs, and when fitting one slice of the fit: its
+// units one after another until slice_us has passed or y says a request waits (y may be NULL).
+void app_step(uint64_t now_us, uint32_t slice_us, const app_yield *y);
 
 // True while a fit is pending or running, not suspended and not waiting for its result's log write
 // (the loop then polls without waiting; else it waits in select, on the log writer's descriptor too).
@@ -53,9 +60,16 @@ typedef struct app_counters {
 } app_counters;
 void app_snapshot(app_counters *out);
 
-// Statistics of the fit slices, for the log at exit: slices run, longest slice (us; wall time, and
-// CPU time: the wall time includes waits for a CPU on a loaded machine), and the time of the
-// longest non-sliceable part (the grid build and fit_begin's set-up; the initialisation is sliced).
-void app_slice_stats(uint32_t *slices, uint32_t *slice_us_max, uint32_t *slice_cpu_us_max, uint32_t *begin_us_max);
+// Statistics of the fit slices, for the log at exit (times in us).
+typedef struct app_slice_figures {
+    uint32_t slices;
+    uint32_t slice_us_max;     // longest slice in wall time (includes waits for a CPU on a loaded machine)
+    uint32_t slice_cpu_us_max; // longest slice in CPU time
+    uint32_t unit_us_max;      // longest single unit of the fit (wall): the least a request may wait
+    uint32_t slice_wait_us_max; // longest wall-minus-CPU time of a slice: the board waiting for a CPU (other
+                                // processes ran), which no slicing can shorten
+    uint32_t begin_us_max;     // longest non-sliceable part (the grid build and fit_begin's set-up)
+} app_slice_figures;
+void app_slice_stats(app_slice_figures *out);
 
 #endif

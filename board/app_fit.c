@@ -7,8 +7,6 @@
 #include "hal/modbus_srv.h" // MODBUS_SRV_ILLEGAL_VALUE
 #include "board/app_priv.h" // app, app_fit, app_result_latch
 
-#define SLICE_EVALS_MAX 4096u
-
 fit_state app_fit;
 static fit_result app_fres;
 
@@ -124,28 +122,47 @@ void app_fit_begin(uint64_t now_us, uint32_t slice_us) {
         app_result_latch(r, e, clock_now_us());
         return;
     }
-    app.slice_evals = 8;
     (void)suspend_if_pending(); // refused while the fit initialises: the slices retry (app_fit_slice)
 }
 
-// Aims each slice at slice_us: doubles the evaluations while well under, halves them when over.
-static void slice_adapt(uint32_t dt, uint32_t slice_us) {
-    app.slices++;
-    if (dt > app.slice_us_max)
-        app.slice_us_max = dt;
-    if (dt * 2u < slice_us && app.slice_evals < SLICE_EVALS_MAX)
-        app.slice_evals *= 2u;
-    else if (dt > slice_us && app.slice_evals > 1u)
-        app.slice_evals /= 2u;
+// The fit's units run one fit_step(1) at a time (the result is the same in any slices), so the board
+// decides where a slice ends: at slice_us, or as soon as a request waits. The bus is looked at
+// every YIELD_CHECK_US at most: a poll() per unit would cost more than the shortest units.
+#define YIELD_CHECK_US 100u
+
+static bool request_waits(const app_yield *y, uint64_t now_us, uint64_t *checked_us) {
+    if (!y || !y->pending || now_us - *checked_us < YIELD_CHECK_US)
+        return false;
+    *checked_us = now_us;
+    return y->pending(y->ctx);
 }
 
-void app_fit_slice(uint32_t slice_us) {
+// Runs units until the slice's time is up, a request waits, the fit leaves FIT_RUNNING, or a SUSPEND
+// waits for the initialisation's end (suspend_if_pending runs after each such unit, before an evaluation).
+static int run_units(uint32_t slice_us, const app_yield *y) {
+    uint64_t t0 = clock_now_us(), checked = t0, t = t0;
+    int rc;
+    do {
+        uint64_t u0 = t;
+        rc = fit_step(&app_fit, 1u);
+        t = clock_now_us();
+        if (t - u0 > app.unit_us_max)
+            app.unit_us_max = (uint32_t)(t - u0);
+    } while (rc == FIT_RUNNING && !app.suspend_pending && t - t0 < slice_us && !request_waits(y, t, &checked));
+    return rc;
+}
+
+void app_fit_slice(uint32_t slice_us, const app_yield *y) {
     uint64_t t0 = clock_now_us(), c0 = clock_cpu_us();
-    int rc = fit_step(&app_fit, app.slice_evals);
+    int rc = run_units(slice_us, y);
     uint64_t t1 = clock_now_us(), cpu = clock_cpu_us() - c0;
     if (cpu > app.slice_cpu_us_max)
         app.slice_cpu_us_max = (uint32_t)cpu;
-    slice_adapt((uint32_t)(t1 - t0), slice_us);
+    app.slices++;
+    if (t1 - t0 > app.slice_us_max)
+        app.slice_us_max = (uint32_t)(t1 - t0);
+    if (t1 - t0 > cpu && t1 - t0 - cpu > app.slice_wait_us_max)
+        app.slice_wait_us_max = (uint32_t)(t1 - t0 - cpu);
     if (rc == FIT_RUNNING && suspend_if_pending())
         return; // LIVE_* hold the start and its M (enter_suspended)
     if (rc == FIT_RUNNING || rc == FIT_SUSPENDED) {

@@ -42,7 +42,9 @@ typedef struct app_ctx {
     uint64_t fit_t0_us, fit_elapsed_us;
     uint16_t progress;
     uint16_t live_img[REG_STATUS_LAST - REG_LIVE_AXIS_POINT + 1u]; // LIVE_* registers
-    uint32_t slice_evals, slices, slice_us_max, begin_us_max;
+    uint32_t slices, slice_us_max, begin_us_max;
+    uint32_t unit_us_max;       // the longest fit unit (one fit_step(1)) in wall time: how long a request may wait
+    uint32_t slice_wait_us_max; // the longest slice's wall time minus its CPU time (waits for a CPU)
     uint32_t slice_cpu_us_max;  // the longest slice in CPU time (its wall time includes waits for a CPU)
     uint16_t requests, exceptions;
 } app_ctx;
@@ -73,7 +75,7 @@ int app_start_fit(void); // START_FIT and the CYCLE_DONE edge
 
 // app_fit.c: the fit in slices, suspend / resume and the live template.
 void app_fit_begin(uint64_t now_us, uint32_t slice_us);
-void app_fit_slice(uint32_t slice_us);
+void app_fit_slice(uint32_t slice_us, const app_yield *y); // ends early when y says a request waits
 int app_fit_suspend(void);
 int app_fit_resume(void);
 void app_fit_config(const app_params *p, uint32_t slice_us, fit_config *cfg); // the core's config of the parameters (slices of slice_us)

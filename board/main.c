@@ -241,7 +241,10 @@ static int parse_args(int argc, char **argv, board_conf *c, bool *print_regs) {
     return 0;
 }
 
+static bool request_pending(void *srv) { return modbus_srv_readable(srv); }
+
 static void run_loop(modbus_srv *srv, uint32_t slice_us) {
+    const app_yield yield = {request_pending, srv}; // a fit slice ends early for a waiting request
     for (;;) { // ends only on a stop signal
         if (stop_requested)
             return;
@@ -274,8 +277,18 @@ static void run_loop(modbus_srv *srv, uint32_t slice_us) {
         publisher_service(&set, &wset, clock_now_us());
         if (gpio_service(now) != 0)
             log_warn("gpio: reading input events failed");
-        app_step(clock_now_us(), slice_us);
+        app_step(clock_now_us(), slice_us, &yield);
     }
+}
+
+// What the board itself added to its TCP answers over the run (request received to reply sent).
+static void log_answer_times(const modbus_srv_latency *l) {
+    if (l->n == 0u)
+        return;
+    log_info("answer times: %u answers, request received to reply sent: mean %.0f us, p99 %u us, p99.9 %u us, "
+             "max %u us",
+             l->n, (double)l->sum_us / (double)l->n, modbus_srv_latency_us(l, 0.99),
+             modbus_srv_latency_us(l, 0.999), l->max_us);
 }
 
 // The fatal-signal handlers (outputs safe), the stop signals, and SIGPIPE ignored (a client vanishing
@@ -347,9 +360,11 @@ int main(int argc, char **argv) {
     gpio_close(); // outputs inactive first
     modbus_srv_close(&srv);
     publisher_close(PUBLISHER_CLOSE_MS);
-    uint32_t slices, slice_max, slice_cpu_max, begin_max;
-    app_slice_stats(&slices, &slice_max, &slice_cpu_max, &begin_max);
-    log_info("stopped: outputs safe; %u fit slices, longest %u us (CPU %u us), longest fit start %u us", slices,
-             slice_max, slice_cpu_max, begin_max);
+    app_slice_figures f;
+    app_slice_stats(&f);
+    log_info("stopped: outputs safe; %u fit slices, longest %u us (CPU %u us), longest unit %u us, longest fit start "
+             "%u us, longest wait for a CPU in a slice %u us",
+             f.slices, f.slice_us_max, f.slice_cpu_us_max, f.unit_us_max, f.begin_us_max, f.slice_wait_us_max);
+    log_answer_times(&srv.stats.latency);
     return 0;
 }

@@ -59,6 +59,18 @@ typedef struct modbus_srv_handler {
     void *ctx;
 } modbus_srv_handler;
 
+// Answer times on TCP: from the kernel's receipt of a request's last byte (SO_TIMESTAMPNS) to its reply
+// handed to the kernel, in buckets of MODBUS_SRV_LATENCY_BUCKET_US (the last one holds everything
+// beyond): what the board itself adds to an answer, the client's own scheduling not included.
+#define MODBUS_SRV_LATENCY_BUCKET_US 25u
+#define MODBUS_SRV_LATENCY_BUCKETS 400u // 10 ms at 25 us
+typedef struct modbus_srv_latency {
+    uint32_t n;       // answers timed (those whose request carried a receive timestamp)
+    uint32_t max_us;  // the longest
+    uint64_t sum_us;
+    uint32_t bucket[MODBUS_SRV_LATENCY_BUCKETS];
+} modbus_srv_latency;
+
 typedef struct modbus_srv_stats {
     uint32_t requests;    // frames answered (with data or an exception)
     uint32_t exceptions;  // of which answered with an exception
@@ -67,6 +79,7 @@ typedef struct modbus_srv_stats {
     uint32_t refused;     // TCP connections closed at once because clients_max were connected
     uint32_t discarded;   // TCP ADUs dropped unanswered: MBAP length disagreeing with the PDU
     uint32_t ignored;     // RTU frames for other units or broadcasts
+    modbus_srv_latency latency; // TCP answer times
 } modbus_srv_stats;
 
 typedef struct modbus_srv {
@@ -119,6 +132,16 @@ int modbus_srv_service(modbus_srv *s, const fd_set *readable, uint64_t now_us);
 // @retval >= 0     requests answered
 // @retval -errno   select failed (-EINTR when a signal arrived: just call again)
 int modbus_srv_poll(modbus_srv *s, uint32_t timeout_us, uint64_t now_us);
+
+// True when a descriptor modbus_srv_fds would add is readable now (a request, a connection or a
+// close waits): one poll() without waiting, so a long computation can yield to the bus as soon as a
+// client needs it. False on a poll error (the next loop turn's select reports it).
+bool modbus_srv_readable(const modbus_srv *s);
+
+// The answer time (us) of rank q x n (rounded) among the n timed answers, q in 0..1: the upper edge
+// of its bucket, never above max_us (and max_us for q = 1 or in the open last bucket); 0 when none
+// was timed.
+uint32_t modbus_srv_latency_us(const modbus_srv_latency *l, double q);
 
 // True when a TCP client has a partial ADU pending (see modbus_srv_fds).
 bool modbus_srv_waiting(const modbus_srv *s);

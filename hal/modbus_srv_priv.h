@@ -23,6 +23,9 @@ void modbus_srv_client_drop(modbus_srv *s, unsigned i, const char *why);
 // @retval 1 answered, 0 nothing answered (waiting, discarded, or the client dropped)
 int modbus_srv_tcp_serve(modbus_srv *s, unsigned i, uint64_t now_us);
 
+// Counts one answer that took us (see modbus_srv_latency).
+void modbus_srv_latency_add(modbus_srv_latency *l, uint32_t us);
+
 // Byte timeout for every context. TCP reads only whole buffered ADUs, so it never waits there; on RTU
 // it is how long a half frame may stall the loop.
 #define MODBUS_SRV_BYTE_TIMEOUT_US 30000u

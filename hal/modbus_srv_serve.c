@@ -4,8 +4,9 @@
 // modbus_mapping_t window at exactly the registers the request names (filled by the read callback,
 // or already validated and applied by the write callback) and letting modbus_reply frame it.
 #include <errno.h>            // errno
+#include <poll.h>             // poll
 #include <string.h>           // memset
-#include <sys/socket.h>       // accept
+#include <sys/socket.h>       // accept, setsockopt, SO_TIMESTAMPNS
 #include <unistd.h>           // close
 #include <modbus.h>           // modbus_receive, modbus_reply, modbus_reply_exception
 #include "hal/log.h"             // log_debug
@@ -176,6 +177,8 @@ static void tcp_accept(modbus_srv *s, uint64_t now_us) {
     for (unsigned i = 0; i < MODBUS_SRV_CLIENTS_MAX; i++) {
         if (s->client_fd[i] >= 0)
             continue;
+        int one = 1; // receive timestamps for stats.latency; without them answers go untimed
+        (void)setsockopt(fd, SOL_SOCKET, SO_TIMESTAMPNS, &one, sizeof one);
         s->client_fd[i] = fd;
         s->client_seen_us[i] = now_us;
         s->partial_since_us[i] = 0;
@@ -235,6 +238,17 @@ int modbus_srv_poll(modbus_srv *s, uint32_t timeout_us, uint64_t now_us) {
     if (rc == 0)
         FD_ZERO(&set);
     return modbus_srv_service(s, &set, now_us);
+}
+
+bool modbus_srv_readable(const modbus_srv *s) {
+    struct pollfd p[MODBUS_SRV_CLIENTS_MAX + 1];
+    nfds_t n = 0;
+    if (s->listen_fd >= 0)
+        p[n++] = (struct pollfd){.fd = s->listen_fd, .events = POLLIN};
+    for (unsigned i = 0; i < MODBUS_SRV_CLIENTS_MAX; i++)
+        if (s->client_fd[i] >= 0 && s->partial_since_us[i] == 0) // as modbus_srv_fds: partial ones are peeked
+            p[n++] = (struct pollfd){.fd = s->client_fd[i], .events = POLLIN};
+    return n > 0 && poll(p, n, 0) > 0;
 }
 
 bool modbus_srv_waiting(const modbus_srv *s) {

@@ -7,7 +7,8 @@
 #include <netinet/in.h>       // sockaddr_in
 #include <stdio.h>            // snprintf
 #include <string.h>           // strcmp, strerror
-#include <sys/socket.h>       // socket, bind, listen, getsockname
+#include <sys/socket.h>       // socket, bind, listen, getsockname, recvmsg, CMSG_FIRSTHDR
+#include <time.h>             // clock_gettime, CLOCK_REALTIME
 #include <unistd.h>           // close
 #include <modbus.h>           // modbus_new_tcp, modbus_set_byte_timeout
 #include "hal/log.h"             // log_debug
@@ -95,10 +96,42 @@ static int tcp_partial(modbus_srv *s, unsigned i, uint64_t now_us) {
     return 0;
 }
 
+// Peeks at what client fd has buffered, and when the kernel received it (SO_TIMESTAMPNS, CLOCK_REALTIME,
+// of the last segment peeked; *rx_ns 0 when the socket gave no timestamp).
+static ssize_t peek_stamped(int fd, uint8_t *q, size_t size, int64_t *rx_ns) {
+    struct iovec iov = {.iov_base = q, .iov_len = size};
+    union {
+        char buf[CMSG_SPACE(sizeof(struct timespec))];
+        struct cmsghdr align;
+    } ctl;
+    struct msghdr msg = {.msg_iov = &iov, .msg_iovlen = 1, .msg_control = ctl.buf, .msg_controllen = sizeof ctl.buf};
+    ssize_t got = recvmsg(fd, &msg, MSG_PEEK | MSG_DONTWAIT);
+    *rx_ns = 0;
+    for (struct cmsghdr *c = got > 0 ? CMSG_FIRSTHDR(&msg) : NULL; c; c = CMSG_NXTHDR(&msg, c)) {
+        if (c->cmsg_level == SOL_SOCKET && c->cmsg_type == SCM_TIMESTAMPNS) {
+            struct timespec ts;
+            memcpy(&ts, CMSG_DATA(c), sizeof ts);
+            *rx_ns = (int64_t)ts.tv_sec * 1000000000 + ts.tv_nsec;
+        }
+    }
+    return got;
+}
+
+// The answer to a request the kernel received at rx_ns has been sent: count its time.
+static void answer_timed(modbus_srv *s, int64_t rx_ns) {
+    struct timespec now;
+    if (rx_ns == 0 || clock_gettime(CLOCK_REALTIME, &now) != 0)
+        return;
+    int64_t ns = (int64_t)now.tv_sec * 1000000000 + now.tv_nsec - rx_ns;
+    if (ns >= 0) // the wall clock stepped back in between otherwise: no figure
+        modbus_srv_latency_add(&s->stats.latency, (uint32_t)(ns / 1000 > UINT32_MAX ? UINT32_MAX : ns / 1000));
+}
+
 int modbus_srv_tcp_serve(modbus_srv *s, unsigned i, uint64_t now_us) {
     uint8_t q[MODBUS_SRV_FRAME_MAX];
     int fd = s->client_fd[i];
-    ssize_t got = recv(fd, q, sizeof q, MSG_PEEK | MSG_DONTWAIT);
+    int64_t rx_ns;
+    ssize_t got = peek_stamped(fd, q, sizeof q, &rx_ns);
     if (got == 0) {
         modbus_srv_client_drop(s, i, "closed by peer");
         return 0;
@@ -137,5 +170,7 @@ int modbus_srv_tcp_serve(modbus_srv *s, unsigned i, uint64_t now_us) {
     int rc = modbus_srv_answer(s, q, len);
     if (rc < 0)
         modbus_srv_client_drop(s, i, "malformed frame or send failed");
+    else if (rc > 0)
+        answer_timed(s, rx_ns);
     return rc > 0 ? 1 : 0;
 }

@@ -22,6 +22,7 @@
 static pid_t board_pid;
 static int board_port;
 static const char *board_stderr_path; // the board's stderr goes here when set (else inherited)
+static bool board_own_session;        // the board runs in a session (so a scheduler autogroup) of its own
 static float scan_xyz[3 * BOARD_SCAN_MAX];
 static uint32_t scan_n;
 
@@ -46,6 +47,8 @@ static inline int board_spawn_args(const char *const *extra) {
         return -1;
     board_pid = fork();
     if (board_pid == 0) {
+        if (board_own_session)
+            setsid();
         dup2(pfd[1], 1);
         close(pfd[0]);
         if (board_stderr_path) {

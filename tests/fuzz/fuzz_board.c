@@ -218,7 +218,7 @@ static void turn(modbus_srv *s, int peer, int rtu, pending *pd) {
         if (!rtu)
             check_reads(pd, &r);
         fake_now_us += 1000u;
-        app_step(fake_now_us, 1000u);
+        app_step(fake_now_us, 1000u, NULL);
         if (r.answers == 0)
             break;
     }
@@ -267,7 +267,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
     }
     for (int k = 0; k < 50 && app_fitting(); k++) { // let a started fit run on (slices, end, latch)
         fake_now_us += 1000u;
-        app_step(fake_now_us, 1000u);
+        app_step(fake_now_us, 1000u, NULL);
     }
     if (s.client_fd[0] >= 0)
         close(s.client_fd[0]);
