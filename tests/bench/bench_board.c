@@ -7,13 +7,17 @@
 //
 // The load generator is ONE thread (tests/bench/bench_board_load.h: ppoll over real Modbus/TCP
 // connections, send to the reply's last byte on CLOCK_MONOTONIC), so the times are the board's. The
-// first design ran each client in its own thread with libmodbus: 17 threads waking every 2 ms on 2
-// cores, whose maximum mostly measured the OS scheduler waking them; its figure is still printed (last
-// row, the same design and code as before) so the two can be compared. Board and generator run at nice
-// -10, as the board's service would run on the machine (the PLC polling it is another machine).
-// Each phase has a board of its own, whose exit log gives the board-side answer times (the kernel's
-// receipt of a request to its reply sent: hal/modbus_srv.h, no client scheduling in it), its longest
-// fit slice and unit, and /proc's count of the time it waited for a CPU (schedstat).
+// first design ran each client in its own thread with libmodbus (17 threads waking every 2 ms on 2
+// cores, whose times include the scheduler waking them); its figure is still printed (last row, the
+// same design and code as before) so the two can be compared. Board and generator each run in a
+// session of their own at autogroup nice -10 (Linux groups a session's processes: a process's own nice
+// weighs only inside its session, so the first design's "board nice -10" counted against its own
+// client threads alone, never against other work on the machine); the service unit gives the board
+// CPUWeight=1000 for the same reason. Each phase has a board of its own, whose exit log gives the
+// board-side answer times (the kernel's receipt of a request to its reply sent: hal/modbus_srv.h, no
+// client scheduling in it), its longest fit slice and unit, and /proc's account of the time it waited
+// for a CPU and the times it was preempted: a board preempted by another process waits for the next
+// scheduling point (a 4 ms tick here) and answers nobody meanwhile, which no slicing can shorten.
 // Reported: answers, errors, and the answer times (mean, p99, p99.9, max) of the answers while
 // FITTING. Exits non-zero on any error (a wrong or missing answer); times are reported, not asserted.
 #define _GNU_SOURCE             // ppoll
@@ -39,6 +43,7 @@ typedef struct board_figs {
     double mean_us, p99_us, p999_us, max_us;
     double cpu_wait_ms;   // time the board waited for a CPU during the phase (schedstat)
     double gen_cpu_ms;    // CPU time the load generator used in the phase
+    double preempted;     // times the board was preempted in the phase
     char slices[200];     // its line on fit slices
 } board_figs;
 
@@ -136,14 +141,23 @@ static figures summarise(load_result *r) {
     return f;
 }
 
-// The board's time spent waiting for a CPU so far (ns; /proc/PID/schedstat's second field), or 0.
-static double cpu_wait_ns(pid_t pid) {
-    char path[64];
+// The board's time spent waiting for a CPU so far (ns; /proc/PID/schedstat's second field), and the
+// times it was preempted (/proc/PID/status, nonvoluntary_ctxt_switches); 0 when unreadable.
+static double cpu_wait_ns(pid_t pid, double *preempted) {
+    char path[64], line[128];
     snprintf(path, sizeof path, "/proc/%d/schedstat", (int)pid);
     FILE *f = fopen(path, "r");
     double run = 0, wait = 0;
     if (f && fscanf(f, "%lf %lf", &run, &wait) != 2)
         wait = 0;
+    if (f)
+        fclose(f);
+    snprintf(path, sizeof path, "/proc/%d/status", (int)pid);
+    f = fopen(path, "r");
+    *preempted = 0;
+    while (f && fgets(line, sizeof line, f))
+        if (sscanf(line, "nonvoluntary_ctxt_switches: %lf", preempted) == 1)
+            break;
     if (f)
         fclose(f);
     return wait;
@@ -215,14 +229,15 @@ static int phase(bool threads, load_role last, figures *f, board_figs *b, char *
         return -1;
     load_result r = {0};
     r.ms = ms;
-    double w0 = cpu_wait_ns(board_pid);
+    double p0, p1, w0 = cpu_wait_ns(board_pid, &p0);
     struct rusage u0, u1;
     getrusage(RUSAGE_SELF, &u0);
     if (threads)
         threads_run(ctl, PHASE_S, &r);
     else
         load_run(board_port, last, PHASE_S, &r);
-    b->cpu_wait_ms = (cpu_wait_ns(board_pid) - w0) / 1e6;
+    b->cpu_wait_ms = (cpu_wait_ns(board_pid, &p1) - w0) / 1e6;
+    b->preempted = p1 - p0;
     getrusage(RUSAGE_SELF, &u1);
     b->gen_cpu_ms = (double)(u1.ru_utime.tv_sec - u0.ru_utime.tv_sec + u1.ru_stime.tv_sec - u0.ru_stime.tv_sec) * 1e3 +
                     (double)(u1.ru_utime.tv_usec - u0.ru_utime.tv_usec + u1.ru_stime.tv_usec - u0.ru_stime.tv_usec) / 1e3;
@@ -235,9 +250,9 @@ static int phase(bool threads, load_role last, figures *f, board_figs *b, char *
 }
 
 static void row(const char *name, const figures *f, const board_figs *b) {
-    printf("%-30s %8u %6u %8u %7.3f %7.3f %7.3f %7.3f | %7.3f %7.3f %7.3f %7.3f %8.1f %8.1f\n", name, f->answers,
-           f->errors, f->n, f->mean, f->p99, f->p999, f->max, b->mean_us / 1e3, b->p99_us / 1e3, b->p999_us / 1e3,
-           b->max_us / 1e3, b->cpu_wait_ms, b->gen_cpu_ms);
+    printf("%-30s %8u %6u %8u %7.3f %7.3f %7.3f %7.3f | %7.3f %7.3f %7.3f %7.3f %8.1f %7.0f %8.1f\n", name,
+           f->answers, f->errors, f->n, f->mean, f->p99, f->p999, f->max, b->mean_us / 1e3, b->p99_us / 1e3,
+           b->p999_us / 1e3, b->max_us / 1e3, b->cpu_wait_ms, b->preempted, b->gen_cpu_ms);
 }
 
 static void report_targets(const figures f[4]) {
@@ -289,12 +304,14 @@ int main(void) {
            LOAD_CLIENTS, LOAD_PERIOD_NS / 1000, PHASE_S, niced ? "-10" : "0 (setpriority refused)");
     printf("%-30s %8s %6s %8s %7s %7s %7s %7s | %-31s %8s\n", "", "", "", "", "client", "(send to", "reply)", "",
            "board (request received to reply sent)", "board");
-    printf("%-30s %8s %6s %8s %7s %7s %7s %7s | %7s %7s %7s %7s %8s %8s\n", "phase", "answers", "errors", "fitting",
-           "mean", "p99", "p99.9", "max", "mean", "p99", "p99.9", "max", "cpuwait", "gen_cpu");
+    printf("%-30s %8s %6s %8s %7s %7s %7s %7s | %7s %7s %7s %7s %8s %7s %8s\n", "phase", "answers", "errors",
+           "fitting", "mean", "p99", "p99.9", "max", "mean", "p99", "p99.9", "max", "cpuwait", "preempt", "gen_cpu");
     for (int i = 0; i < 4; i++)
         row(names[i], &f[i], &b[i]);
     printf("(times in ms; client figures over the answers while FITTING, board figures over all its answers; cpuwait: "
-           "the board's time waiting for a CPU in the phase; the last row is the first design, 17 threads at nice 0)\n");
+           "the board's time waiting for a CPU in the phase (ms), preempt: the times another task took its CPU, gen_cpu: "
+           "the generator's CPU time (ms); the last row is the first design: 17 client threads at nice 0, the board in "
+           "their session)\n");
     report_targets(f);
     if (first_error[0])
         printf("first error: %s\n", first_error);

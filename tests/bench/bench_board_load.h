@@ -179,8 +179,8 @@ static inline int64_t load_due(load_gen *g, int64_t now) {
             if (!load_request(c, 0))
                 load_error(g, "send failed", i);
             c->next_ns += LOAD_PERIOD_NS;
-            if (c->next_ns < now) // fell behind (a reply later than the period): no burst to catch up
-                c->next_ns = now + LOAD_PERIOD_NS;
+            if (c->next_ns <= now) // fell behind (a late reply): skip whole periods, keeping its own phase,
+                c->next_ns += ((now - c->next_ns) / LOAD_PERIOD_NS + 1) * LOAD_PERIOD_NS; // so no bursts form
         }
         if (!c->outstanding && c->next_ns < next)
             next = c->next_ns;
