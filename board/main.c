@@ -1,7 +1,8 @@
 // ridge-board: the on-machine daemon. One loop: select() over the Modbus server's descriptors, the GPIO
 // event descriptor and the results' (broker, log writer), answer what is readable, then run one fit
-// slice of about [fit] slice_us when fitting (the loop then does not wait), so a request waits at most
-// one slice. The only other thread is the inspection log's writer (board/log_writer.h): it does the
+// slice when fitting (the loop then does not wait): units of the fit for at most [fit] slice_us, ended
+// as soon as a Modbus descriptor is readable (looked at every 100 us, so even a flood of requests
+// leaves the fit 100 us per turn), so a request waits for one unit, not a slice. The only other thread is the inspection log's writer (board/log_writer.h): it does the
 // fdatasync of a result, which the loop never waits for; every library call stays on the loop.
 // Runs until SIGINT/SIGTERM, then drives every output safe and exits 0.
 //   ridge-board [--config FILE] [--listen HOST:PORT | --rtu DEVICE[,BAUD]] [--gpio none|sim:PATH|chip:NAME]
