@@ -36,7 +36,7 @@
 #endif
 
 // Fit: parameters in the general form, stages per strategy, evaluations per fit, trace rows.
-#define FIT_PARAMS_MAX 15u
+#define FIT_PARAMS_MAX 16u
 #ifndef FIT_STAGES_MAX
 #define FIT_STAGES_MAX 8u
 #endif

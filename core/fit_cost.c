@@ -51,6 +51,7 @@ void fit_shape_of(const fit_state *st, const float v[FIT_PARAMS_MAX], ridge_shap
     s->c3[0] = 0.5f * v[FIT_LEN];
     s->c3[1] = v[FIT_C3Y];
     s->c3[2] = v[FIT_C3Z];
+    s->k = v[FIT_K];
     s->probe = st->cfg.probe;
     s->tip_r = st->cfg.tip_r;
 }
@@ -254,10 +255,12 @@ static inline float profile_distance(const fit_state *st, float y, float z, floa
 // The template's footprint in its bent local frame, shared by every footprint loop so they select the
 // same points: |x| <= len/2 and |y - bend(x)| <= a/2, the bend being the trajectory offset
 // w1(x) c1 + w3(x) c3 with w1 = x (x - len/2) / L2, w3 = x (x + len/2) / L2 (L2 = len^2 / 2), i.e.
-// (q2 x + q1) x per coordinate.
+// (q2 x + q1) x per coordinate. The base's cross-curvature k lowers the point by k y^2 / 2 (ridge.h:
+// the template raises its profile by that), so the profile model stays the flat-based one.
 typedef struct footprint_frame {
     float half_len, half_a, L2;
     float qy2, qy1, qz2, qz1;
+    float k;
 } footprint_frame;
 
 static void footprint_frame_of(const float v[FIT_PARAMS_MAX], footprint_frame *f) {
@@ -266,6 +269,7 @@ static void footprint_frame_of(const float v[FIT_PARAMS_MAX], footprint_frame *f
     float iL2 = 1.0f / f->L2;
     f->qy2 = (v[FIT_C1Y] + v[FIT_C3Y]) * iL2, f->qy1 = f->half_len * (v[FIT_C3Y] - v[FIT_C1Y]) * iL2;
     f->qz2 = (v[FIT_C1Z] + v[FIT_C3Z]) * iL2, f->qz1 = f->half_len * (v[FIT_C3Z] - v[FIT_C1Z]) * iL2;
+    f->k = v[FIT_K];
 }
 
 // Scan point i in the local frame (l) and across the trajectory (*ly, *lz: from the bent centre line);
@@ -275,7 +279,7 @@ static inline bool footprint_place(const footprint_frame *f, const pose *ps, con
     float q[3] = {b->x[i], b->y[i], b->z[i]};
     geom_apply_inverse_point(ps, q, l);
     *ly = l[1] - (f->qy2 * l[0] + f->qy1) * l[0];
-    *lz = l[2] - (f->qz2 * l[0] + f->qz1) * l[0];
+    *lz = l[2] - (f->qz2 * l[0] + f->qz1) * l[0] - 0.5f * f->k * *ly * *ly;
     return fm_absf(l[0]) <= f->half_len && fm_absf(*ly) <= f->half_a;
 }
 
@@ -286,7 +290,7 @@ static inline bool footprint_local(const footprint_frame *f, const pose *ps, con
     geom_apply_inverse_point(ps, q, l);
     if (fm_absf(l[0]) > f->half_len) return false;
     *ly = l[1] - (f->qy2 * l[0] + f->qy1) * l[0];
-    *lz = l[2] - (f->qz2 * l[0] + f->qz1) * l[0];
+    *lz = l[2] - (f->qz2 * l[0] + f->qz1) * l[0] - 0.5f * f->k * *ly * *ly;
     return fm_absf(*ly) <= f->half_a;
 }
 
@@ -474,6 +478,7 @@ static bool feasible(const fit_state *st, const float v[FIT_PARAMS_MAX], pose *p
         if (!(fm_absf(v[p]) <= CORE_LENGTH_MAX)) return false;
     if (!(v[FIT_W] > 0.0f) || v[FIT_A] < ridge_a_over_w_min(v[FIT_S]) * v[FIT_W] || !(v[FIT_LEN] > 0.0f)) return false;
     if (!(v[FIT_S] >= RIDGE_S_MIN && v[FIT_S] <= RIDGE_S_MAX)) return false;
+    if (!(fm_absf(v[FIT_K]) * 0.5f * v[FIT_A] <= RIDGE_CROSS_SLOPE_MAX)) return false; // as ridge_sample
     fit_pose_of(&st->ref, v, ps);
     for (uint32_t i = 0; i < 3u; i++) {
         float margin = 0.25f * st->extent;
@@ -628,13 +633,15 @@ core_err fit_footprint_normal_eq(fit_state *st, const float v[FIT_PARAMS_MAX], u
         float gy = (ly - cy) / d, gz = (lz - cz) / d;
         float w1d = (2.0f * l[0] - half_len) / L2, w3d = (2.0f * l[0] + half_len) / L2;
         float ycd = w1d * v[FIT_C1Y] + w3d * v[FIT_C3Y], zcd = w1d * v[FIT_C1Z] + w3d * v[FIT_C3Z];
+        // The cross-curvature's share: lz falls by k ly^2 / 2, so a move of ly by d moves lz by -k ly d.
+        float gyk = gy - gz * f.k * ly;
         float J[FIT_PARAMS_MAX];
         for (uint32_t k = 0; k < np; k++) {
             uint32_t p = idx[k];
             float dl[3];
             fit_local_deriv(p, D, G, l, dl);
             if (p <= FIT_RZ) {
-                J[k] = gy * (dl[1] - ycd * dl[0]) + gz * (dl[2] - zcd * dl[0]);
+                J[k] = gyk * (dl[1] - ycd * dl[0]) + gz * (dl[2] - zcd * dl[0]);
             } else if (p == FIT_H || p == FIT_W) {
                 const fit_profile *pf = p == FIT_H ? &st->ps_dh : &st->ps_dw;
                 float ny, nz;
@@ -644,13 +651,15 @@ core_err fit_footprint_normal_eq(fit_state *st, const float v[FIT_PARAMS_MAX], u
                 J[k] = (profile_nearest(&st->ps_ds, ly, lz, lim, &ny, &nz) -
                         profile_nearest(&st->ps_s0, ly, lz, lim, &ny, &nz)) / ds;
             } else if (p == FIT_C1Y) {
-                J[k] = -gy * w1;
+                J[k] = -gyk * w1;
             } else if (p == FIT_C1Z) {
                 J[k] = -gz * w1;
             } else if (p == FIT_C3Y) {
-                J[k] = -gy * w3;
+                J[k] = -gyk * w3;
             } else if (p == FIT_C3Z) {
                 J[k] = -gz * w3;
+            } else if (p == FIT_K) {
+                J[k] = -gz * 0.5f * ly * ly;
             } else {
                 J[k] = 0.0f; // a, len: no derivative (fit_lm runs only without them)
             }

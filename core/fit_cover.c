@@ -46,7 +46,8 @@ static void bend_weights(float x, float half_len, float *w1, float *w3) {
     *w3 = x * (x + half_len) / L2;
 }
 
-// Probe (station j, across a) in the template's local frame.
+// Probe (station j, across a) in the template's local frame: on the profile, raised by the base's
+// cross-curvature (k y^2 / 2, as ridge.c places the template's points) and moved by the bend.
 static void probe_local(const float v[FIT_PARAMS_MAX], const cover_section *cs, uint32_t j, uint32_t a, float P[3],
                         float *w1, float *w3) {
     float half_len = 0.5f * v[FIT_LEN];
@@ -54,7 +55,7 @@ static void probe_local(const float v[FIT_PARAMS_MAX], const cover_section *cs, 
     bend_weights(x, half_len, w1, w3);
     P[0] = x;
     P[1] = cs->y[a] + *w1 * v[FIT_C1Y] + *w3 * v[FIT_C3Y];
-    P[2] = cs->z[a] + *w1 * v[FIT_C1Z] + *w3 * v[FIT_C3Z];
+    P[2] = cs->z[a] + 0.5f * v[FIT_K] * cs->y[a] * cs->y[a] + *w1 * v[FIT_C1Z] + *w3 * v[FIT_C3Z];
 }
 
 // Distance from probe P (local) to its nearest scan point, searched no farther than r_max, with the
@@ -122,17 +123,21 @@ static void probe_diff(const fit_profile *p0, const fit_profile *p1, uint32_t a,
 }
 
 // The probe's motion under shape parameter p (h, w, fullness: the probe rule on the profiles at the
-// stepped value; the bend offsets: the trajectory's shift). Pose parameters move the scan instead.
-static void probe_motion(const fit_state *st, uint32_t p, uint32_t a, float w1, float w3, const fit_cover_diff *df,
-                         float dP[3]) {
+// stepped value, and the rise k y^2 / 2 following the probe's move across; the bend offsets: the
+// trajectory's shift; the cross-curvature: its rise, y^2 / 2 per unit k). Pose parameters move the
+// scan instead.
+static void probe_motion(const fit_state *st, uint32_t p, const float v[FIT_PARAMS_MAX], const cover_section *cs,
+                         uint32_t a, float w1, float w3, const fit_cover_diff *df, float dP[3]) {
     dP[0] = dP[1] = dP[2] = 0.0f;
-    if (p == FIT_H && df->dh_prof) probe_diff(&st->ps, df->dh_prof, a, df->dh, dP);
+    if (p == FIT_K) dP[2] = 0.5f * cs->y[a] * cs->y[a];
+    else if (p == FIT_H && df->dh_prof) probe_diff(&st->ps, df->dh_prof, a, df->dh, dP);
     else if (p == FIT_W && df->dw_prof) probe_diff(&st->ps, df->dw_prof, a, df->dw, dP);
     else if (p == FIT_S && df->ds_prof && df->s0_prof) probe_diff(df->s0_prof, df->ds_prof, a, df->ds, dP);
     else if (p == FIT_C1Y) dP[1] = w1;
     else if (p == FIT_C1Z) dP[2] = w1;
     else if (p == FIT_C3Y) dP[1] = w3;
     else if (p == FIT_C3Z) dP[2] = w3;
+    if (p == FIT_H || p == FIT_W || p == FIT_S) dP[2] += v[FIT_K] * cs->y[a] * dP[1];
 }
 
 void fit_cover_rows(fit_state *st, const pose *ps, const float v[FIT_PARAMS_MAX], uint32_t np,
@@ -156,7 +161,7 @@ void fit_cover_rows(fit_state *st, const pose *ps, const float v[FIT_PARAMS_MAX]
             for (uint32_t k = 0; k < np; k++) {
                 float dq[3], dP[3];
                 fit_local_deriv(idx[k], D, G, q, dq);
-                probe_motion(st, idx[k], a, h.w1, h.w3, df, dP);
+                probe_motion(st, idx[k], v, &cs, a, h.w1, h.w3, df, dP);
                 J[k] = g[0] * (dq[0] - dP[0]) + g[1] * (dq[1] - dP[1]) + g[2] * (dq[2] - dP[2]);
             }
             for (uint32_t rr = 0; rr < np; rr++) {

@@ -25,6 +25,7 @@ void fit_params_of(const fit_state *st, const pose *p, const float intr[FIT_PARA
     }
     out->h = intr[FIT_H], out->w = intr[FIT_W], out->a = intr[FIT_A], out->len = intr[FIT_LEN];
     out->s = intr[FIT_S];
+    out->k = intr[FIT_K]; // the same under the canonical sign's y -> -y
     if (sg > 0.0f) {
         out->c1[0] = intr[FIT_C1Y], out->c1[1] = intr[FIT_C1Z];
         out->c3[0] = intr[FIT_C3Y], out->c3[1] = intr[FIT_C3Z];

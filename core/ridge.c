@@ -36,6 +36,7 @@ void ridge_shape_straight(ridge_shape *s, float h, float w, float a, float len) 
     }
     s->c1[0] = -0.5f * len;
     s->c3[0] = 0.5f * len;
+    s->k = 0.0f;
     s->probe = RIDGE_PROBE_SURFACE;
     s->tip_r = 0.0f;
 }
@@ -283,7 +284,7 @@ static core_err shape_check(const ridge_shape *s) {
     for (uint32_t k = 0u; k < 3u; k++)
         for (uint32_t c = 0u; c < 3u; c++)
             if (!fm_isfinite(v[k][c])) return CORE_ERR_NAN;
-    if (!fm_isfinite(s->s)) return CORE_ERR_NAN;
+    if (!fm_isfinite(s->s) || !fm_isfinite(s->k)) return CORE_ERR_NAN;
     // Finite but beyond CORE_LENGTH_MAX: the profile's squared speeds could overflow to inf (then NaN).
     if (fm_absf(s->h) > CORE_LENGTH_MAX || s->w > CORE_LENGTH_MAX || s->a > CORE_LENGTH_MAX ||
         s->tip_r > CORE_LENGTH_MAX)
@@ -293,6 +294,7 @@ static core_err shape_check(const ridge_shape *s) {
             if (fm_absf(v[k][c]) > CORE_LENGTH_MAX) return CORE_ERR_ARG;
     if (!(s->s >= RIDGE_S_MIN && s->s <= RIDGE_S_MAX)) return CORE_ERR_ARG;
     if (!(s->w > 0.0f) || !(s->a >= ridge_a_over_w_min(s->s) * s->w) || s->tip_r < 0.0f) return CORE_ERR_ARG;
+    if (!(fm_absf(s->k) * 0.5f * s->a <= RIDGE_CROSS_SLOPE_MAX)) return CORE_ERR_ARG;
     if (s->probe != RIDGE_PROBE_SURFACE && s->probe != RIDGE_PROBE_CENTRES && s->probe != RIDGE_PROBE_VERTICAL)
         return CORE_ERR_ARG;
     return CORE_OK;
@@ -388,7 +390,10 @@ core_err ridge_sample_with_profile(const ridge_shape *s, uint32_t m, const ridge
     }
     // Pass 2: each row's frame at the middle of its arclength extent, then the points in place.
     // A row of nk points spans traj_len * nk / m, so every cell covers prof_len * traj_len / m.
-    const float cell = prof_len * traj_len / (float)m;
+    // The cross-curvature raises each point by k y^2 / 2 (its tangent by k y ty): the samples keep
+    // their places along the flat profile's arclength, and the weight, |S_u x S_v| with S_u the
+    // raised profile's derivative along that arclength, is the curved surface's own area.
+    const float cell = prof_len * traj_len / (float)m, kc = s->k;
     float area = 0.0f;
     for (uint32_t k = 0u; k < rows; k++) {
         uint32_t o = row_start(k, m, rows), o1 = row_start(k + 1u, m, rows);
@@ -398,7 +403,7 @@ core_err ridge_sample_with_profile(const ridge_shape *s, uint32_t m, const ridge
         const float inv_speed = 1.0f / fm_sqrtf(vec3_dot(fr.dC, fr.dC));
         float row_area = 0.0f; // summed per row, then rows: keeps the float total to ~1e-6
         for (uint32_t i = o; i < o1; i++) {
-            float y = t->x[i], z = t->y[i], ty = t->z[i], tz = t->weight[i];
+            float y = t->x[i], z = t->y[i] + 0.5f * kc * y * y, ty = t->z[i], tz = t->weight[i] + kc * y * ty;
             float P[3], Su[3], Sv[3];
             for (uint32_t c = 0u; c < 3u; c++) {
                 P[c] = fr.C[c] + y * fr.B[c] + z * fr.N[c];

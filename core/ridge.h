@@ -4,7 +4,10 @@
 // evaluated as the tensor-product B-spline surface and sampled into m points by area (each point also
 // carries its area weight). Local frame: x along the ridge, y across, z from the base towards the crest;
 // the base surface is z = 0 and the default straight trajectory runs from (-len/2,0,0) through the
-// origin to (len/2,0,0), so the origin is the contract's axis_point.
+// origin to (len/2,0,0), so the origin is the contract's axis_point. A base curving across the ridge
+// (a cylinder or saddle under it) is the cross-curvature k: each row's profile point at across offset
+// y (and its tip envelope) is raised by k y^2 / 2 along the row's normal, wings and bump alike, so h
+// and w stay the bump's over the curved base (ridge_measure ignores k).
 // A pose change never resamples: transform the local points with geom_apply.
 #ifndef CORE_RIDGE_H
 #define CORE_RIDGE_H
@@ -28,6 +31,10 @@ float ridge_a_over_w_min(float s);
 // 0 the default cosine-like bump, RIDGE_S_MAX the semicircle-like bead. The fit's bounds on s are these.
 #define RIDGE_S_MIN (-1.0f)
 #define RIDGE_S_MAX 1.0f
+// The cross-curvature's largest base slope at the wings' ends: |k| a / 2 at most this, else
+// CORE_ERR_ARG. The curved base is the flat one sheared along the normal (z += k y^2 / 2), which is
+// the true surface to second order in the slope; beyond 1 (45 deg) that stops being a base.
+#define RIDGE_CROSS_SLOPE_MAX 1.0f
 
 // How the scan points were recorded, and so which surface the template must be (tip compensation).
 typedef enum ridge_probe {
@@ -48,11 +55,14 @@ typedef struct ridge_shape {
     float c1[3];    // trajectory points in the local frame; c2 is the middle (usually the origin)
     float c2[3];
     float c3[3];
+    float k;        // base curvature across the ridge (1/mm; + the base bends towards the crest, as the
+                    // inside of a cylinder): profile points rise by k y^2 / 2; |k| a / 2 <= RIDGE_CROSS_SLOPE_MAX.
+                    // ridge_shape_straight sets 0 (the flat base).
     ridge_probe probe;
     float tip_r;    // ball radius (mm) for the dilated probe modes, >= 0
 } ridge_shape;
 
-// The straight 8-parameter ridge of length len centred on the origin.
+// The straight 8-parameter ridge of length len centred on the origin (flat base: k = 0).
 void ridge_shape_straight(ridge_shape *s, float h, float w, float a, float len);
 
 typedef struct ridge_template {
@@ -81,7 +91,8 @@ typedef struct ridge_template {
 // @retval CORE_ERR_ARG       NULL, m == 0, w <= 0, a < ridge_a_over_w_min(s) * w, tip_r < 0, s outside [RIDGE_S_MIN, RIDGE_S_MAX], probe not
 //                            one of ridge_probe, coincident trajectory points, a trajectory that
 //                            nearly stops (cusp) or turns within RIDGE_TANGENT_Z_MAX of local z, |h|, w, a,
-//                            tip_r or a trajectory coordinate over CORE_LENGTH_MAX (config.h)
+//                            tip_r or a trajectory coordinate over CORE_LENGTH_MAX (config.h),
+//                            |k| a / 2 over RIDGE_CROSS_SLOPE_MAX
 // @retval CORE_ERR_NAN       a parameter is not finite
 // @retval CORE_ERR_CAPACITY  m > TEMPLATE_POINTS_MAX
 // On an error *t is left unspecified (partly overwritten): resample before using it.
@@ -92,7 +103,7 @@ core_err ridge_sample(const ridge_shape *s, uint32_t m, ridge_template *t);
 // probe: only the trajectory differs (a bend), so the dense polyline and its ball envelope, most of
 // a small sample's cost, are not rebuilt. Otherwise (prof NULL, another cross-section, the surface
 // probe, whose samples go back to the curve itself) exactly ridge_sample. The result is the same
-// either way. prof may be t itself. Same return values as ridge_sample.
+// either way (k is applied after the polyline: it never stops a reuse). prof may be t itself. Same return values as ridge_sample.
 core_err ridge_sample_with_profile(const ridge_shape *s, uint32_t m, const ridge_template *prof, ridge_template *t);
 
 // Measures, on the template's surface profile (before any tip dilation), the crest height above the

@@ -9,7 +9,7 @@
 //  5. the runs: the chosen candidate and its neighbours in yaw, then the others (init_start.c).
 // Each as steps of about one evaluation's work (fit_init_auto_step), so fit_step runs them in slices.
 #include "fit_init.h"        // fit_init_scale, fit_init_auto_start, fit_init_auto_step
-#include "init_base.h"       // base_lqs_trials, base_plane_refine, base_quadric_robust, base_quad_at, base_z_quantum
+#include "init_base.h"       // base_lqs_trials, base_plane_refine, base_quadric_robust, base_quad_at, base_z_quantum, base_runs_cross_curvature
 #include "init_candidates.h" // cand_collect, cand_select_feature
 #include "init_scale.h"      // scale_measure
 #include "init_scan.h"       // scan_angles_part, scan_profile_bin, scan_local_noise, scan_profile_median
@@ -174,6 +174,7 @@ static core_err starts(fit_state *st, fit_init_cursor *c) {
     }
     st->result.no_ridge_why = 0;
     start_runs(st);
+    base_runs_cross_curvature(st);
     return CORE_OK;
 }
 

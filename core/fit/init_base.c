@@ -1,6 +1,7 @@
 // The base surface under the feature: PCA frame, robust plane (least median of squares), quadric, noise.
 #include "init_base.h"    // base_pca_frame, base_plane_robust, base_fit_quadric, base_robust_sigma
-#include "../fmath.h"     // fm_sqrtf, fm_absf, fm_maxf, fm_minf
+#include "fit_init.h"     // FIT_CROSS_SLOPE_MAX
+#include "../fmath.h"     // fm_sqrtf, fm_absf, fm_maxf, fm_minf, fm_clampf
 #include "../geom.h"      // geom_eigen_sym3, vec3_dot, vec3_cross, vec3_normalise
 #include "../select.h"    // select_nth
 
@@ -272,6 +273,24 @@ bool base_fit_quadric(fit_state *st, float q[6]) {
 
 float base_quad_at(const float q[6], float u, float v) {
     return q[0] + q[1] * u + q[2] * v + q[3] * u * u + q[4] * u * v + q[5] * v * v;
+}
+
+float base_quad_curvature(const fit_state *st, const float d[3]) {
+    float du = vec3_dot(d, st->plane_u), dv = vec3_dot(d, st->plane_v), l2 = du * du + dv * dv;
+    if (!(l2 > 0.0f)) return 0.0f;
+    const float *q = st->quad;
+    return 2.0f * (q[3] * du * du + q[4] * du * dv + q[5] * dv * dv) / l2;
+}
+
+void base_runs_cross_curvature(fit_state *st) {
+    for (uint32_t i = 0; i < st->runs_n; i++) {
+        fit_start *r = &st->runs[i];
+        const float across[3] = {r->pose.R[1], r->pose.R[4], r->pose.R[7]};
+        const float normal[3] = {r->pose.R[2], r->pose.R[5], r->pose.R[8]};
+        float sg = vec3_dot(normal, st->plane_n) < 0.0f ? -1.0f : 1.0f;
+        float k_max = FIT_CROSS_SLOPE_MAX / (0.5f * r->intr[FIT_A]); // a > 0: start_from_candidate
+        r->intr[FIT_K] = fm_clampf(sg * base_quad_curvature(st, across), -k_max, k_max);
+    }
 }
 
 // The z quantum of the heights: CMM software reports z rounded to a step (0.05 mm is common), and then

@@ -48,6 +48,14 @@ bool base_fit_quadric(fit_state *st, float q[6]);
 bool base_quadric_robust(fit_state *st, float q[6], float *sigma);
 // The quadric q at (u, v).
 float base_quad_at(const float q[6], float u, float v);
+// The base quadric's (st->quad) normal curvature along direction d (stored frame): the second
+// derivative of its height along d's in-plane part, made unit (0 when d is along plane_n).
+float base_quad_curvature(const fit_state *st, const float d[3]);
+// The hand-over to the template's cross-curvature: each run's start k (intr[FIT_K]) is the quadric's
+// curvature along the run's across axis (its pose's second column), with the sign of the run's
+// normal against plane_n (a groove's template looks the other way), held within the fit's bound
+// FIT_CROSS_SLOPE_MAX / (a / 2). After start_runs.
+void base_runs_cross_curvature(fit_state *st);
 // Robust sigma (1.4826 MAD) and median of sub_h over the points flagged in sub_c (uses wx as scratch),
 // at least the rounding noise of quantised heights (z_quant / sqrt(12)); 0 with fewer than FIT_MIN_POINTS.
 float base_robust_sigma(fit_state *st, float *median_out);

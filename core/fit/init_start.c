@@ -16,11 +16,12 @@ void fit_init_limits(fit_state *st) {
     float hs = fm_maxf(h, 0.05f * sf);
     float base[FIT_PARAM_COUNT] = {0.2f * sf, 0.1f * sf, 0.1f * fm_minf(sf, hs), 0.1f * sf / ha,
                                    0.1f * sf / hl, 0.1f * sf / hl, 0.1f * hs, 0.1f * w, 0.05f * a,
-                                   0.05f * sf, 0.05f * sf, 0.05f * sf, 0.05f * sf, 0.05f * len, 0.125f};
+                                   0.05f * sf, 0.05f * sf, 0.05f * sf, 0.05f * sf, 0.05f * len, 0.125f,
+                                   0.2f * hs / (ha * ha)}; // k: a tenth of h's step as the sag at the wings' ends
     float tl[FIT_PARAM_COUNT] = {10.0f * tol * sf, tol * sf, tol * fm_minf(sf, hs), tol * sf / ha,
                                  tol * sf / hl, tol * sf / hl, tol * hs, tol * w, 10.0f * tol * a,
                                  3.0f * tol * sf, 3.0f * tol * sf, 3.0f * tol * sf, 3.0f * tol * sf,
-                                 10.0f * tol * len, 10.0f * tol};
+                                 10.0f * tol * len, 10.0f * tol, 2.0f * tol * hs / (ha * ha)};
     for (uint32_t p = 0; p < FIT_PARAM_COUNT; p++) {
         st->base_step[p] = base[p];
         st->base_tol[p] = tl[p];
@@ -52,6 +53,7 @@ void fit_init_limits(fit_state *st) {
     for (uint32_t p = FIT_C1Y; p <= FIT_C3Z; p++) st->lo[p] = -0.25f * len, st->hi[p] = 0.25f * len;
     st->lo[FIT_LEN] = 0.2f * len, st->hi[FIT_LEN] = 2.0f * len;
     st->lo[FIT_S] = RIDGE_S_MIN, st->hi[FIT_S] = RIDGE_S_MAX;
+    st->hi[FIT_K] = FIT_CROSS_SLOPE_MAX / ha, st->lo[FIT_K] = -st->hi[FIT_K];
 }
 
 void fit_init_naive(fit_state *st) {
@@ -192,10 +194,12 @@ bool fit_start_from_params(fit_state *st, const fit_params *p, fit_start *out) {
     out->intr[FIT_LEN] = p->len;
     out->intr[FIT_C1Y] = p->c1[0], out->intr[FIT_C1Z] = p->c1[1];
     out->intr[FIT_C3Y] = p->c3[0], out->intr[FIT_C3Z] = p->c3[1];
+    out->intr[FIT_K] = p->k;
     out->h_sign = p->h >= 0.0f ? 1.0f : -1.0f;
     out->h_min_abs = 0.0f;
     out->owner = -1;
     if (!(p->w > 0.0f) || p->a < RIDGE_A_OVER_W_MIN * p->w || !(p->len > 0.0f)) return false;
+    if (!(fm_absf(p->k) * 0.5f * p->a <= RIDGE_CROSS_SLOPE_MAX)) return false; // a base the template cannot be
     for (uint32_t q = 0; q < FIT_PARAM_COUNT; q++)
         if (!(fm_absf(out->intr[q]) <= CORE_LENGTH_MAX)) return false; // non-finite, or too long to square
     for (uint32_t k = 0; k < 3u; k++)

@@ -72,6 +72,9 @@ static const char *params_of(const json_t *root, report_params *p, ridge_probe *
     };
     for (size_t i = 0; i < sizeof scalars / sizeof scalars[0]; i++)
         if (get_num(pr, scalars[i].key, scalars[i].v) != 0) return scalars[i].key;
+    // The cross-curvature (README "Contract extensions"): a fit from before it had a flat base.
+    p->k = 0.0;
+    if (json_object_get(pr, "k") && get_num(pr, "k", &p->k) != 0) return "k";
     const json_t *m = json_object_get(pr, "m");
     if (!json_is_integer(m) || json_integer_value(m) < 1 || json_integer_value(m) > TEMPLATE_POINTS_MAX) return "m";
     p->m = (uint32_t)json_integer_value(m);

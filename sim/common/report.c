@@ -18,6 +18,7 @@ static void params_from_result(report_params *p, const fit_result *res, const do
     }
     p->h = q->h, p->w = q->w, p->a = q->a, p->len = q->len, p->s = q->s;
     for (int k = 0; k < 2; k++) p->c1[k] = q->c1[k], p->c3[k] = q->c3[k];
+    p->k = q->k;
     p->m = res->m;
 }
 
@@ -76,10 +77,10 @@ int report_nonfinite(const report *r, char *buf, size_t size) {
     for (size_t i = 0; i < sizeof vals / sizeof vals[0]; i++) note_bad(buf, size, &n, vals[i].key, vals[i].v, vals[i].count);
     if (r->has_params) {
         const report_params *p = &r->params;
-        const double shape[] = {p->h, p->w, p->a, p->len, p->s, p->c1[0], p->c1[1], p->c3[0], p->c3[1]};
+        const double shape[] = {p->h, p->w, p->a, p->len, p->s, p->c1[0], p->c1[1], p->c3[0], p->c3[1], p->k};
         note_bad(buf, size, &n, "params.axis_point", p->axis_point, 3);
         note_bad(buf, size, &n, "params.across", p->across, 3);
-        note_bad(buf, size, &n, "params (shape)", shape, 9);
+        note_bad(buf, size, &n, "params (shape)", shape, (int)(sizeof shape / sizeof shape[0]));
     }
     return n;
 }
@@ -95,6 +96,7 @@ static void print_params(FILE *f, const report_params *p) {
     for (size_t i = 0; i < sizeof shape / sizeof shape[0]; i++) json_out_key_f(f, shape[i].key, shape[i].v);
     json_out_key_fv(f, "c1", p->c1, 2);
     json_out_key_fv(f, "c3", p->c3, 2);
+    json_out_key_f(f, "k", p->k);
     fprintf(f, ", \"m\": %u}", p->m);
 }
 

@@ -33,6 +33,7 @@ typedef struct report_params {
     double axis_dir[3], across[3], normal[3]; // float values
     double h, w, a, len, s;              // the ridge_shape parameters (not the measured h, w)
     double c1[2], c3[2];                 // trajectory ends' (across, normal) offsets
+    double k;                            // the base's curvature across the ridge (1/mm; README "Contract extensions")
     uint32_t m;                          // template points
 } report_params;
 

@@ -1,6 +1,7 @@
 // Rebuilding the reported template (see template_build.h). The shape mapping is the one the fit uses
 // (core/fit_cost.c, fit_shape_of): a straight ridge of h, w, a, len with fullness s, its trajectory
-// ends at -len/2 and +len/2 along the axis, offset by c1 and c3 across and along the normal.
+// ends at -len/2 and +len/2 along the axis, offset by c1 and c3 across and along the normal, over a
+// base of cross-curvature k.
 #include <stdio.h>                     // snprintf
 #include "core/config.h"               // TEMPLATE_POINTS_MAX
 #include "core/geom.h"                 // geom_apply, pose
@@ -19,6 +20,7 @@ static void shape_of(const report_params *p, ridge_probe probe, float tip_r, rid
     s->c1[0] = -0.5f * len, s->c1[1] = (float)p->c1[0], s->c1[2] = (float)p->c1[1];
     s->c2[0] = 0.0f, s->c2[1] = 0.0f, s->c2[2] = 0.0f;
     s->c3[0] = 0.5f * len, s->c3[1] = (float)p->c3[0], s->c3[2] = (float)p->c3[1];
+    s->k = (float)p->k;
     s->probe = probe;
     s->tip_r = tip_r;
 }
