@@ -23,8 +23,8 @@
 // and the intrinsic parameters absolutely: FIT_H, FIT_W (the ridge_shape h, w), FIT_A (total width),
 // FIT_C1Y, FIT_C1Z, FIT_C3Y, FIT_C3Z (trajectory ends' offsets: bend), FIT_LEN (template length),
 // FIT_S (profile fullness, in [RIDGE_S_MIN, RIDGE_S_MAX], starts at 0; only AUTO's h / w and final stages free it),
-// FIT_K (the base's curvature across the ridge, ridge_shape.k: AUTO starts it from its base quadric, its
-// last two stages free it; other strategies keep the start's, 0 for A-C).
+// FIT_K (the base's curvature across the ridge, ridge_shape.k: no stage frees it; AUTO holds it at its
+// base quadric's curvature across each run's axis, D at the start's, A-C at 0).
 // Lock bits (1u << fit_param) forbid the corresponding move: e.g. locking FIT_RZ keeps the given axis
 // direction within the base plane, locking FIT_H keeps h. The paper's 8 parameters are
 // FIT_MASK_POSE | FIT_MASK_HW; a, len and the bend stay fixed unless a stage frees them.
@@ -123,7 +123,7 @@ typedef struct fit_params {
     float s;             // profile fullness (ridge_shape.s) of the fit; output only: a start (D, or
                          // AUTO's given start) begins at the default shape, 0, whatever it holds
     float k;             // the base's curvature across the ridge (ridge_shape.k, 1/scan unit: the base
-                         // is z = k y^2 / 2 in the local frame); a start's k is its starting value
+                         // is z = k y^2 / 2 in the local frame); a start's k (D) is held
 } fit_params;
 
 // Reads the clock in microseconds (any epoch, monotonic). ctx is fit_config.clock_ctx.

@@ -658,10 +658,8 @@ core_err fit_footprint_normal_eq(fit_state *st, const float v[FIT_PARAMS_MAX], u
                 J[k] = -gyk * w3;
             } else if (p == FIT_C3Z) {
                 J[k] = -gz * w3;
-            } else if (p == FIT_K) {
-                J[k] = -gz * 0.5f * ly * ly;
             } else {
-                J[k] = 0.0f; // a, len: no derivative (fit_lm runs only without them)
+                J[k] = 0.0f; // a, len, k: no derivative (fit_lm runs only without them)
             }
         }
         for (uint32_t r = 0; r < np; r++) {

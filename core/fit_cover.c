@@ -124,13 +124,11 @@ static void probe_diff(const fit_profile *p0, const fit_profile *p1, uint32_t a,
 
 // The probe's motion under shape parameter p (h, w, fullness: the probe rule on the profiles at the
 // stepped value, and the rise k y^2 / 2 following the probe's move across; the bend offsets: the
-// trajectory's shift; the cross-curvature: its rise, y^2 / 2 per unit k). Pose parameters move the
-// scan instead.
+// trajectory's shift). Pose parameters move the scan instead; k no stage frees (fit_strategy.c).
 static void probe_motion(const fit_state *st, uint32_t p, const float v[FIT_PARAMS_MAX], const cover_section *cs,
                          uint32_t a, float w1, float w3, const fit_cover_diff *df, float dP[3]) {
     dP[0] = dP[1] = dP[2] = 0.0f;
-    if (p == FIT_K) dP[2] = 0.5f * cs->y[a] * cs->y[a];
-    else if (p == FIT_H && df->dh_prof) probe_diff(&st->ps, df->dh_prof, a, df->dh, dP);
+    if (p == FIT_H && df->dh_prof) probe_diff(&st->ps, df->dh_prof, a, df->dh, dP);
     else if (p == FIT_W && df->dw_prof) probe_diff(&st->ps, df->dw_prof, a, df->dw, dP);
     else if (p == FIT_S && df->ds_prof && df->s0_prof) probe_diff(df->s0_prof, df->ds_prof, a, df->ds, dP);
     else if (p == FIT_C1Y) dP[1] = w1;

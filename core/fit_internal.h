@@ -28,11 +28,9 @@ core_err fit_evaluate(fit_state *st, const float v[FIT_PARAMS_MAX], uint32_t m, 
 // the profile of T(v), and how many there are (not counted as an evaluation; m is unused: the profile
 // alone is sampled). *ms < 0 when v is infeasible.
 core_err fit_footprint_ms(fit_state *st, const float v[FIT_PARAMS_MAX], uint32_t m, float *ms, uint32_t *count);
-// Parameters with derivatives in fit_footprint_normal_eq: the pose moves, h, w, the bend offsets, fullness,
-// the base's cross-curvature.
+// Parameters with derivatives in fit_footprint_normal_eq: the pose moves, h, w, the bend offsets, fullness.
 #define FIT_DERIV_MASK                                                                                   \
-    (FIT_MASK_POSE | FIT_MASK_HW | FIT_BIT(FIT_C1Y) | FIT_BIT(FIT_C1Z) | FIT_BIT(FIT_C3Y) | FIT_BIT(FIT_C3Z) | FIT_BIT(FIT_S) | \
-     FIT_BIT(FIT_K))
+    (FIT_MASK_POSE | FIT_MASK_HW | FIT_BIT(FIT_C1Y) | FIT_BIT(FIT_C1Z) | FIT_BIT(FIT_C3Y) | FIT_BIT(FIT_C3Z) | FIT_BIT(FIT_S))
 // The Gauss-Newton normal equations of the footprint's least squares at v over the np parameters
 // idx[0..np-1] (pose moves, h, w, the bend offsets): A = sum J^T J (np x np, row-major), b = sum J^T r
 // over the points footprint_term's least squares uses below the cap (r the orthogonal distance; pose

@@ -17,10 +17,11 @@
 #define M_BEND (FIT_BIT(FIT_C1Z) | FIT_BIT(FIT_C3Z))
 // Profile fullness: free only where h and w are (a bead's or a trapezoid's fuller shape).
 #define M_FULL FIT_BIT(FIT_S)
-// The base's curvature across the ridge (a cylinder or saddle under it): started from the base quadric
-// (core/fit/init_base.c), freed with the bend, where the pose is close enough that the wings' sag is
-// the base's and not a misplaced flank's.
-#define M_CROSS FIT_BIT(FIT_K)
+// The base's curvature across the ridge (FIT_K: a cylinder or saddle under it) is freed by no stage:
+// AUTO holds it at the base quadric's (core/fit/init_base.c), fitted to the whole region's base with
+// every feature's band left out. Freed in the last two stages it traded itself against h, w and the
+// fullness on noisy flat scans (acceptance corpus: noise 28/30 -> 25/30, touch-probe median |dh|
+// 0.0050 -> 0.0068 mm) for no gain on the curved ones (bases 37/37 either way).
 
 // A: two stages, all 8 parameters, reduced points first.
 static const fit_stage stages_a[] = {
@@ -48,7 +49,7 @@ static const fit_stage stages_d[] = {
     STAGE_S(FIT_MASK_PAPER, 1.0f, 0.25f, 3000u, 0.6f),
 };
 // AUTO: in-plane offset and yaw first (the trap of the paper), then height and tilt, then h and w,
-// with the profile's fullness, then everything (with the bend and the cross-curvature that follow a curved base) on M plus a heavier footprint term, and
+// with the profile's fullness, then everything (with the bend that follows a curved base) on M plus a heavier footprint term, and
 // last the refinement of everything on the footprint's orthogonal least squares alone: M (a
 // point-to-point distance) has a floor of about 0.4 spacing and bumps at sub-spacing scale that bias
 // w; the point-to-surface residuals have neither (the Gaussian associated feature of CMM software).
@@ -56,8 +57,8 @@ static const fit_stage stages_auto[] = {
     STAGE_C(FIT_BIT(FIT_TY) | FIT_BIT(FIT_RZ) | FIT_BIT(FIT_TZ), 0.05f, 0.25f, 1.0f, 1.0f, 400u, 0.1f),
     STAGE_C(FIT_BIT(FIT_TZ) | FIT_BIT(FIT_RX) | FIT_BIT(FIT_RY) | FIT_BIT(FIT_TY), 0.05f, 0.25f, 1.0f, 1.0f, 400u, 0.1f),
     STAGE_C(FIT_MASK_HW | FIT_BIT(FIT_TZ) | M_FULL, 0.05f, 0.25f, 1.0f, 1.0f, 400u, 0.1f),
-    STAGE_C(FIT_MASK_PAPER | M_BEND | M_CROSS, 0.1f, 0.5f, 0.5f, 4.0f, 1500u, 0.3f),
-    STAGE_S(FIT_MASK_PAPER | M_BEND | M_FULL | M_CROSS, 1.0f, 0.25f, 1500u, 0.4f),
+    STAGE_C(FIT_MASK_PAPER | M_BEND, 0.1f, 0.5f, 0.5f, 4.0f, 1500u, 0.3f),
+    STAGE_S(FIT_MASK_PAPER | M_BEND | M_FULL, 1.0f, 0.25f, 1500u, 0.4f),
 };
 
 #define COUNT(a) ((uint32_t)(sizeof(a) / sizeof((a)[0])))

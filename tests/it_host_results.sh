@@ -97,6 +97,13 @@ if [ -f sim/scans/replica_cmm_region.xyz ]; then
     "$bin" template --from "$tmp/f2.json" --out "$tmp/T2.xyz" --m 500 >/dev/null
     [ "$(grep -vc '^#' "$tmp/T2.xyz")" = 500 ] && it_pass template_m_option || it_fail template_m_option "$(wc -l <"$tmp/T2.xyz") lines"
 fi
+# A ridge on a sphere of R 150 mm (its base curves across the ridge): the template the fit reports has
+# a cross-curvature near the sphere's -1/R, and the one rebuilt from the JSON still gives M and H.
+"$bin" synth --scanner ideal --profile cosine --h 1.5 --w 4 --step 0.4 --curved 150 --crop-box 20,20 \
+    --out "$tmp/curved.xyz" >/dev/null || it_fail template_rebuilds_M_H_curved "synth failed"
+check_template template_rebuilds_M_H_curved "$tmp/curved.xyz" "$tmp/f3.json"
+k=$(grep -o '"k": [-0-9.eE+]*, "m"' "$tmp/f3.json" | sed 's/^"k": //; s/, "m"$//')
+near "$k" -0.0066667 0.001 && it_pass fit_json_cross_curvature || it_fail fit_json_cross_curvature "params.k '$k', want -1/150"
 "$bin" template --from "$tmp/nope.json" --out "$tmp/T3.xyz" --json >"$tmp/e.json"; rc=$?
 printf '{"status": "ok", "h": 2}\n' >"$tmp/old.json"
 "$bin" template --from "$tmp/old.json" --out "$tmp/T3.xyz" --json >"$tmp/e2.json"; rc2=$?

@@ -346,6 +346,50 @@ static void class5_curved_bases(void) {
     }
 }
 
+// A base curving across the ridge under wide wings (w 4, the template ~16 mm across: the sag at its
+// wings' ends is ~0.2 mm, 14 % of h at R150): the template's cross-curvature follows it, so h and w
+// come out within 1 % and k is the base's curvature across the ridge (-cos^2 of the cylinder axis's
+// angle to the ridge over R; the saddle's -1/R). With flat wings (k held at 0) h was 8-14 % off.
+static void class5_cross_curvature(void) {
+    static const struct {
+        double cyl_r, cyl_deg, saddle_r, k;
+        const char *label;
+    } cases[] = {
+        {150, 0, 0, -1.0 / 150, "cylinder R150, axis along the ridge"},
+        {-150, 0, 0, 1.0 / 150, "hollow cylinder R150 along"},
+        {150, 45, 0, -0.5 / 150, "cylinder R150 at 45 deg"},
+        {0, 0, 200, -1.0 / 200, "saddle R200"},
+    };
+    for (unsigned i = 0; i < sizeof cases / sizeof cases[0]; i++) {
+        scene s;
+        scene_default(&s);
+        s.nx = s.ny = 100;
+        s.step = 0.4;
+        s.r[0].h = 1.5, s.r[0].w = 4.0;
+        s.cyl_r = cases[i].cyl_r, s.cyl_deg = cases[i].cyl_deg, s.saddle_r = cases[i].saddle_r;
+        s.rot[0] = 20, s.rot[1] = -35, s.rot[2] = 50; // posed: the base's frame is the fit's to find
+        s.noise = 0.003;
+        fit_result r;
+        scene_truth t;
+        int st = fit_scene(&s, cases[i].label, &r, &t, FIT_FEATURE_RIDGE);
+        printf("  %-34s k %.6f (base %.6f)\n", "", r.params.k, cases[i].k);
+        expect_found(st, &r, &t, 0.01, 0.0, 0.5, 0.1);
+        CHECK(fabs(r.params.k - cases[i].k) <= 0.15 * fabs(cases[i].k));
+    }
+    // A flat base: k stays at the noise's level (its sag over the wings under a tenth of the noise).
+    scene s;
+    scene_default(&s);
+    s.r[0].w = 4.0;
+    s.noise = 0.01;
+    fit_result r;
+    scene_truth t;
+    int st = fit_scene(&s, "flat base", &r, &t, FIT_FEATURE_RIDGE);
+    double half_a = 0.5 * r.params.a;
+    printf("  %-34s k %.2e: sag %.2e mm at the wings' ends\n", "", r.params.k, 0.5 * r.params.k * half_a * half_a);
+    expect_found(st, &r, &t, 0.01, 0.0, 0.5, 0.1);
+    CHECK(fabs(0.5 * r.params.k * half_a * half_a) <= 0.1 * s.noise);
+}
+
 // ---- 6. limited coverage ----
 static void class6_limited_coverage(void) {
     scene s;
@@ -632,6 +676,7 @@ int main(void) {
     RUN(class3_stray_points);
     RUN(class4_multi_ridge);
     RUN(class5_curved_bases);
+    RUN(class5_cross_curvature);
     RUN(class6_limited_coverage);
     RUN(class7_noise);
     RUN(class8_large_features);

@@ -9,7 +9,8 @@
 // the ball envelope equals the analytic offset of a semicircle and a brute-force envelope of the
 // reference curve, equals a brute-force max over the vertices and segments of any polyline (folds,
 // walls, gaps), is >= profile + r, vertical mode is envelope - r; sampling with a reused profile equals
-// sampling afresh; fullness s = 0 is the default bump exactly and s = 1 a near semicircle; bad
+// sampling afresh; a cross-curvature k raises every sample by k y^2 / 2 and weights the curved surface's
+// area; fullness s = 0 is the default bump exactly and s = 1 a near semicircle; bad
 // arguments give their codes;
 // M(T, S) is invariant under a common rigid motion (with core/bins + core/dist); sampling time.
 #include <math.h>        // sqrt, fabs
@@ -274,6 +275,65 @@ static void points_lie_on_surface(void) {
         CHECK(worst < 1e-5);
         CHECK(worst_poly < 2e-3);
     }
+}
+
+// The cross-curvature k (a base curving across the ridge): every sample is the flat template's sample
+// at the same (x, y), raised by k y^2 / 2 (the reference profile plus the sag, to 1e-5), so the bump
+// keeps its h and w over the curved base; the weights sum to the curved surface's area (length times
+// the raised reference profile's arclength by fine chords); a tip-dilated template reuses its profile
+// whatever k; a slope beyond RIDGE_CROSS_SLOPE_MAX at the wings' ends or a non-finite k is refused.
+static void cross_curvature(void) {
+    const float ks[] = {1.0f / 150.0f, -1.0f / 100.0f, -1.0f / 400.0f};
+    const float hs[] = {2.0f, 2.0f, -1.0f};
+    for (unsigned c = 0; c < 3; c++) {
+        ridge_shape s;
+        ridge_shape_straight(&s, hs[c], 2.7f, 10.0f, 20.0f);
+        CHECK(ridge_sample(&s, 1300, &T2) == CORE_OK);
+        s.k = ks[c];
+        CHECK(ridge_sample(&s, 1300, &T1) == CORE_OK);
+        CHECK(T1.m == T2.m && T1.rows == T2.rows);
+        float cy[11], cz[11];
+        ridge_profile_controls(hs[c], 2.7f, 10.0f, cy, cz);
+        double worst = 0, worst_xy = 0, sum = 0;
+        for (unsigned i = 0; i < T1.m; i++) {
+            double y = T1.y[i], sag = 0.5 * ks[c] * y * y;
+            worst = fmax(worst, fabs(T1.z[i] - sag - ref_z_at(cy, cz, y)));
+            worst_xy = fmax(worst_xy, fmax(fabs(T1.x[i] - T2.x[i]), fabs(T1.y[i] - T2.y[i])));
+            sum += T1.weight[i];
+        }
+        double L = 0, py = 0, pz = 0;
+        for (int q = 0; q <= 200000; q++) {
+            double y, z;
+            ref_curve(cy, cz, q / 200000.0, &y, &z);
+            z += 0.5 * ks[c] * y * y;
+            if (q) L += sqrt((y - py) * (y - py) + (z - pz) * (z - pz));
+            py = y, pz = z;
+        }
+        printf("  k %.5f: worst |z - (ref + k y^2/2)| %.2e, area %.5f (curved surface %.5f, flat %.5f)\n", ks[c], worst,
+               sum, L * 20.0, T2.area);
+        CHECK(worst < 1e-5);
+        CHECK(worst_xy == 0.0);
+        CHECK_NEAR(T1.area, L * 20.0, 1e-4 * L * 20.0);
+        CHECK(fabs(T1.area - T2.area) > 1e-3 * T2.area); // the wings' slope adds area: the weights see it
+    }
+    // Tip-dilated: the envelope is the flat base's, so a new k reuses it and equals a fresh sample.
+    ridge_shape d;
+    ridge_shape_straight(&d, 2.0f, 2.7f, 10.0f, 20.0f);
+    d.probe = RIDGE_PROBE_CENTRES, d.tip_r = 0.5f;
+    CHECK(ridge_sample(&d, 800, &T2) == CORE_OK);
+    d.k = 1.0f / 120.0f;
+    CHECK(ridge_sample_with_profile(&d, 800, &T2, &T2) == CORE_OK);
+    CHECK(ridge_sample(&d, 800, &T1) == CORE_OK);
+    CHECK(memcmp(T1.x, T2.x, 800 * sizeof(float)) == 0 && memcmp(T1.z, T2.z, 800 * sizeof(float)) == 0);
+    // Bounds: a slope of 1 at the wings' ends (a / 2 = 5 mm) is the limit.
+    ridge_shape b;
+    ridge_shape_straight(&b, 2.0f, 2.7f, 10.0f, 20.0f);
+    b.k = 0.19f;
+    CHECK(ridge_sample(&b, 100, &T1) == CORE_OK);
+    b.k = -0.2001f;
+    CHECK(ridge_sample(&b, 100, &T1) == CORE_ERR_ARG);
+    b.k = NAN;
+    CHECK(ridge_sample(&b, 100, &T1) == CORE_ERR_NAN);
 }
 
 static void straight_15_equals_8(void) {
@@ -700,6 +760,7 @@ int main(void) {
     RUN(profile_flat_outside_bump_and_symmetric);
     RUN(area_sampling_uniform_and_total);
     RUN(points_lie_on_surface);
+    RUN(cross_curvature);
     RUN(straight_15_equals_8);
     RUN(bent_rows_perpendicular);
     RUN(dilation_semicircle_analytic);

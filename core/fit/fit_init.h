@@ -31,11 +31,7 @@ bool fit_start_from_params(fit_state *st, const fit_params *p, fit_start *out);
 // Cap of the least-squares residuals (outliers beyond count as the cap): 5 noise sigmas, half the
 // spacing or a tenth of |h|, whichever is largest.
 float fit_ls_cap(const fit_state *st, float h);
-// Steps, tolerances and bounds of every parameter for the current run. The cross-curvature's bound
-// is a base slope of FIT_CROSS_SLOPE_MAX at the wings' ends (|k| a / 2): half what the template takes
-// (RIDGE_CROSS_SLOPE_MAX), and five times the steepest of the corpus (radius 100 mm under a template
-// 20 mm across).
-#define FIT_CROSS_SLOPE_MAX 0.5f
+// Steps, tolerances and bounds of every parameter for the current run.
 void fit_init_limits(fit_state *st);
 
 #endif

@@ -1,6 +1,5 @@
 // The base surface under the feature: PCA frame, robust plane (least median of squares), quadric, noise.
 #include "init_base.h"    // base_pca_frame, base_plane_robust, base_fit_quadric, base_robust_sigma
-#include "fit_init.h"     // FIT_CROSS_SLOPE_MAX
 #include "../fmath.h"     // fm_sqrtf, fm_absf, fm_maxf, fm_minf, fm_clampf
 #include "../geom.h"      // geom_eigen_sym3, vec3_dot, vec3_cross, vec3_normalise
 #include "../select.h"    // select_nth
@@ -282,14 +281,39 @@ float base_quad_curvature(const fit_state *st, const float d[3]) {
     return 2.0f * (q[3] * du * du + q[4] * du * dv + q[5] * dv * dv) / l2;
 }
 
+// The standard error of the quadric's curvature along the in-plane direction of d (see init_base.h);
+// FIT_COST_INFEASIBLE with no spread of s^2 (no base points, or all at one offset).
+static float curvature_sigma(const fit_state *st, const float d[3]) {
+    float du = vec3_dot(d, st->plane_u), dv = vec3_dot(d, st->plane_v), l = fm_sqrtf(du * du + dv * dv);
+    if (!(l > 0.0f)) return FIT_COST_INFEASIBLE;
+    du /= l, dv /= l;
+    float n = 0.0f, m1 = 0.0f;
+    for (uint32_t j = 0; j < st->sub_n; j++) {
+        if (st->sub_owner[j] >= 0) continue;
+        float s = du * st->sub_u[j] + dv * st->sub_v[j];
+        n += 1.0f, m1 += s * s;
+    }
+    if (!(n > 0.0f)) return FIT_COST_INFEASIBLE;
+    m1 /= n;
+    float ss = 0.0f;
+    for (uint32_t j = 0; j < st->sub_n; j++) {
+        if (st->sub_owner[j] >= 0) continue;
+        float s = du * st->sub_u[j] + dv * st->sub_v[j], e = s * s - m1;
+        ss += e * e;
+    }
+    return ss > 0.0f ? 2.0f * st->quad_sigma / fm_sqrtf(ss) : FIT_COST_INFEASIBLE;
+}
+
 void base_runs_cross_curvature(fit_state *st) {
     for (uint32_t i = 0; i < st->runs_n; i++) {
         fit_start *r = &st->runs[i];
         const float across[3] = {r->pose.R[1], r->pose.R[4], r->pose.R[7]};
         const float normal[3] = {r->pose.R[2], r->pose.R[5], r->pose.R[8]};
         float sg = vec3_dot(normal, st->plane_n) < 0.0f ? -1.0f : 1.0f;
+        float k = sg * base_quad_curvature(st, across);
+        if (!(fm_absf(k) > FIT_CROSS_SIGNIFICANCE * curvature_sigma(st, across))) k = 0.0f;
         float k_max = FIT_CROSS_SLOPE_MAX / (0.5f * r->intr[FIT_A]); // a > 0: start_from_candidate
-        r->intr[FIT_K] = fm_clampf(sg * base_quad_curvature(st, across), -k_max, k_max);
+        r->intr[FIT_K] = fm_clampf(k, -k_max, k_max);
     }
 }
 

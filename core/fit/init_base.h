@@ -51,10 +51,18 @@ float base_quad_at(const float q[6], float u, float v);
 // The base quadric's (st->quad) normal curvature along direction d (stored frame): the second
 // derivative of its height along d's in-plane part, made unit (0 when d is along plane_n).
 float base_quad_curvature(const fit_state *st, const float d[3]);
-// The hand-over to the template's cross-curvature: each run's start k (intr[FIT_K]) is the quadric's
-// curvature along the run's across axis (its pose's second column), with the sign of the run's
-// normal against plane_n (a groove's template looks the other way), held within the fit's bound
-// FIT_CROSS_SLOPE_MAX / (a / 2). After start_runs.
+// The hand-over to the template's cross-curvature: each run's k (intr[FIT_K], held by every stage)
+// is the quadric's curvature along the run's across axis (its pose's second column), with the sign
+// of the run's normal against plane_n (a groove's template looks the other way), when it stands out
+// of its own standard error by FIT_CROSS_SIGNIFICANCE (else 0: the flat base stays exactly flat, and
+// a noisy scan's chance curvature does not bend the wings), and within a base slope of
+// FIT_CROSS_SLOPE_MAX at the wings' ends (|k| a / 2 <= it: half what the template takes,
+// RIDGE_CROSS_SLOPE_MAX, and five times the corpus's steepest, radius 100 mm under a template 20 mm
+// across; a quadric that curves more there is not a base). The standard error is the 1-D least
+// squares' of the height against s^2 over the base points (sub_owner -1; s their across offset in
+// the plane): 2 quad_sigma / sqrt(sum (s^2 - mean s^2)^2). After start_runs (and cand_tag_owners).
+#define FIT_CROSS_SLOPE_MAX 0.5f
+#define FIT_CROSS_SIGNIFICANCE 3.0f
 void base_runs_cross_curvature(fit_state *st);
 // Robust sigma (1.4826 MAD) and median of sub_h over the points flagged in sub_c (uses wx as scratch),
 // at least the rounding noise of quantised heights (z_quant / sqrt(12)); 0 with fewer than FIT_MIN_POINTS.

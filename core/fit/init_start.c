@@ -16,12 +16,11 @@ void fit_init_limits(fit_state *st) {
     float hs = fm_maxf(h, 0.05f * sf);
     float base[FIT_PARAM_COUNT] = {0.2f * sf, 0.1f * sf, 0.1f * fm_minf(sf, hs), 0.1f * sf / ha,
                                    0.1f * sf / hl, 0.1f * sf / hl, 0.1f * hs, 0.1f * w, 0.05f * a,
-                                   0.05f * sf, 0.05f * sf, 0.05f * sf, 0.05f * sf, 0.05f * len, 0.125f,
-                                   0.2f * hs / (ha * ha)}; // k: a tenth of h's step as the sag at the wings' ends
+                                   0.05f * sf, 0.05f * sf, 0.05f * sf, 0.05f * sf, 0.05f * len, 0.125f};
     float tl[FIT_PARAM_COUNT] = {10.0f * tol * sf, tol * sf, tol * fm_minf(sf, hs), tol * sf / ha,
                                  tol * sf / hl, tol * sf / hl, tol * hs, tol * w, 10.0f * tol * a,
                                  3.0f * tol * sf, 3.0f * tol * sf, 3.0f * tol * sf, 3.0f * tol * sf,
-                                 10.0f * tol * len, 10.0f * tol, 2.0f * tol * hs / (ha * ha)};
+                                 10.0f * tol * len, 10.0f * tol};
     for (uint32_t p = 0; p < FIT_PARAM_COUNT; p++) {
         st->base_step[p] = base[p];
         st->base_tol[p] = tl[p];
@@ -53,7 +52,6 @@ void fit_init_limits(fit_state *st) {
     for (uint32_t p = FIT_C1Y; p <= FIT_C3Z; p++) st->lo[p] = -0.25f * len, st->hi[p] = 0.25f * len;
     st->lo[FIT_LEN] = 0.2f * len, st->hi[FIT_LEN] = 2.0f * len;
     st->lo[FIT_S] = RIDGE_S_MIN, st->hi[FIT_S] = RIDGE_S_MAX;
-    st->hi[FIT_K] = FIT_CROSS_SLOPE_MAX / ha, st->lo[FIT_K] = -st->hi[FIT_K];
 }
 
 void fit_init_naive(fit_state *st) {
