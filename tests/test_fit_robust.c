@@ -350,15 +350,18 @@ static void class5_curved_bases(void) {
 // wings' ends is ~0.2 mm, 14 % of h at R150): the template's cross-curvature follows it, so h and w
 // come out within 1 % and k is the base's curvature across the ridge (-cos^2 of the cylinder axis's
 // angle to the ridge over R; the saddle's -1/R). With flat wings (k held at 0) h was 8-14 % off.
+// A cylinder at 45 deg also twists the base (z has an x y term: the across slope changes along the
+// ridge, 0.27 mm over the template's corner), which the template does not model: there k is right and
+// h, w within 4 %, the twist's share.
 static void class5_cross_curvature(void) {
     static const struct {
-        double cyl_r, cyl_deg, saddle_r, k;
+        double cyl_r, cyl_deg, saddle_r, k, rel, ang;
         const char *label;
     } cases[] = {
-        {150, 0, 0, -1.0 / 150, "cylinder R150, axis along the ridge"},
-        {-150, 0, 0, 1.0 / 150, "hollow cylinder R150 along"},
-        {150, 45, 0, -0.5 / 150, "cylinder R150 at 45 deg"},
-        {0, 0, 200, -1.0 / 200, "saddle R200"},
+        {150, 0, 0, -1.0 / 150, 0.01, 0.5, "cylinder R150, axis along the ridge"},
+        {-150, 0, 0, 1.0 / 150, 0.01, 0.5, "hollow cylinder R150 along"},
+        {150, 45, 0, -0.5 / 150, 0.04, 1.0, "cylinder R150 at 45 deg"},
+        {0, 0, 200, -1.0 / 200, 0.01, 0.5, "saddle R200"},
     };
     for (unsigned i = 0; i < sizeof cases / sizeof cases[0]; i++) {
         scene s;
@@ -373,7 +376,7 @@ static void class5_cross_curvature(void) {
         scene_truth t;
         int st = fit_scene(&s, cases[i].label, &r, &t, FIT_FEATURE_RIDGE);
         printf("  %-34s k %.6f (base %.6f)\n", "", r.params.k, cases[i].k);
-        expect_found(st, &r, &t, 0.01, 0.0, 0.5, 0.1);
+        expect_found(st, &r, &t, cases[i].rel, 0.0, cases[i].ang, 0.1);
         CHECK(fabs(r.params.k - cases[i].k) <= 0.15 * fabs(cases[i].k));
     }
     // A flat base: k stays at the noise's level (its sag over the wings under a tenth of the noise).

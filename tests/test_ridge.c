@@ -314,7 +314,8 @@ static void cross_curvature(void) {
         CHECK(worst < 1e-5);
         CHECK(worst_xy == 0.0);
         CHECK_NEAR(T1.area, L * 20.0, 1e-4 * L * 20.0);
-        CHECK(fabs(T1.area - T2.area) > 1e-3 * T2.area); // the wings' slope adds area: the weights see it
+        // The weights see the change (the flat template's area is 5e-4 to 2e-3 off the curved surface's).
+        CHECK(fabs(T1.area - L * 20.0) < 0.1 * fabs(T2.area - L * 20.0));
     }
     // Tip-dilated: the envelope is the flat base's, so a new k reuses it and equals a fresh sample.
     ridge_shape d;
