@@ -60,9 +60,13 @@ float base_quad_curvature(const fit_state *st, const float d[3]);
 // RIDGE_CROSS_SLOPE_MAX, and five times the corpus's steepest, radius 100 mm under a template 20 mm
 // across; a quadric that curves more there is not a base). The standard error is the 1-D least
 // squares' of the height against s^2 over the base points (sub_owner -1; s their across offset in
-// the plane): 2 quad_sigma / sqrt(sum (s^2 - mean s^2)^2). After start_runs (and cand_tag_owners).
+// the plane): 2 quad_sigma / sqrt(sum (s^2 - mean s^2)^2). It counts the noise only, not the
+// quadric's model error (a cropped feature's remnant beside the bands, a base that is no quadric),
+// hence 10 of them: at 3, 13 of the corpus's 30 flat-based coverage cases (ridges crossing the edge,
+// tight crops) took a curvature the base did not have; at 10, 3; every curved base keeps its (their
+// sag over the template is hundreds of standard errors). After start_runs (and cand_tag_owners).
 #define FIT_CROSS_SLOPE_MAX 0.5f
-#define FIT_CROSS_SIGNIFICANCE 3.0f
+#define FIT_CROSS_SIGNIFICANCE 10.0f
 void base_runs_cross_curvature(fit_state *st);
 // Robust sigma (1.4826 MAD) and median of sub_h over the points flagged in sub_c (uses wx as scratch),
 // at least the rounding noise of quantised heights (z_quant / sqrt(12)); 0 with fewer than FIT_MIN_POINTS.
