@@ -17,6 +17,11 @@
 #define M_BEND (FIT_BIT(FIT_C1Z) | FIT_BIT(FIT_C3Z))
 // Profile fullness: free only where h and w are (a bead's or a trapezoid's fuller shape).
 #define M_FULL FIT_BIT(FIT_S)
+// The base's curvature across the ridge (FIT_K: a cylinder or saddle under it) is freed by no stage:
+// AUTO holds it at the base quadric's (core/fit/init_base.c), fitted to the whole region's base with
+// every feature's band left out. Freed in the last two stages it traded itself against h, w and the
+// fullness on noisy flat scans (acceptance corpus: noise 28/30 -> 25/30, touch-probe median |dh|
+// 0.0050 -> 0.0068 mm) for no gain on the curved ones (bases 37/37 either way).
 
 // A: two stages, all 8 parameters, reduced points first.
 static const fit_stage stages_a[] = {

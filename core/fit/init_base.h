@@ -48,6 +48,26 @@ bool base_fit_quadric(fit_state *st, float q[6]);
 bool base_quadric_robust(fit_state *st, float q[6], float *sigma);
 // The quadric q at (u, v).
 float base_quad_at(const float q[6], float u, float v);
+// The base quadric's (st->quad) normal curvature along direction d (stored frame): the second
+// derivative of its height along d's in-plane part, made unit (0 when d is along plane_n).
+float base_quad_curvature(const fit_state *st, const float d[3]);
+// The hand-over to the template's cross-curvature: each run's k (intr[FIT_K], held by every stage)
+// is the quadric's curvature along the run's across axis (its pose's second column), with the sign
+// of the run's normal against plane_n (a groove's template looks the other way), when it stands out
+// of its own standard error by FIT_CROSS_SIGNIFICANCE (else 0: the flat base stays exactly flat, and
+// a noisy scan's chance curvature does not bend the wings), and within a base slope of
+// FIT_CROSS_SLOPE_MAX at the wings' ends (|k| a / 2 <= it: half what the template takes,
+// RIDGE_CROSS_SLOPE_MAX, and five times the corpus's steepest, radius 100 mm under a template 20 mm
+// across; a quadric that curves more there is not a base). The standard error is the 1-D least
+// squares' of the height against s^2 over the base points (sub_owner -1; s their across offset in
+// the plane): 2 quad_sigma / sqrt(sum (s^2 - mean s^2)^2). It counts the noise only, not the
+// quadric's model error (a cropped feature's remnant beside the bands, a base that is no quadric),
+// hence 10 of them: at 3, 13 of the corpus's 30 flat-based coverage cases (ridges crossing the edge,
+// tight crops) took a curvature the base did not have; at 10, 3; every curved base keeps its (their
+// sag over the template is hundreds of standard errors). After start_runs (and cand_tag_owners).
+#define FIT_CROSS_SLOPE_MAX 0.5f
+#define FIT_CROSS_SIGNIFICANCE 10.0f
+void base_runs_cross_curvature(fit_state *st);
 // Robust sigma (1.4826 MAD) and median of sub_h over the points flagged in sub_c (uses wx as scratch),
 // at least the rounding noise of quantised heights (z_quant / sqrt(12)); 0 with fewer than FIT_MIN_POINTS.
 float base_robust_sigma(fit_state *st, float *median_out);

@@ -192,10 +192,12 @@ bool fit_start_from_params(fit_state *st, const fit_params *p, fit_start *out) {
     out->intr[FIT_LEN] = p->len;
     out->intr[FIT_C1Y] = p->c1[0], out->intr[FIT_C1Z] = p->c1[1];
     out->intr[FIT_C3Y] = p->c3[0], out->intr[FIT_C3Z] = p->c3[1];
+    out->intr[FIT_K] = p->k;
     out->h_sign = p->h >= 0.0f ? 1.0f : -1.0f;
     out->h_min_abs = 0.0f;
     out->owner = -1;
     if (!(p->w > 0.0f) || p->a < RIDGE_A_OVER_W_MIN * p->w || !(p->len > 0.0f)) return false;
+    if (!(fm_absf(p->k) * 0.5f * p->a <= RIDGE_CROSS_SLOPE_MAX)) return false; // a base the template cannot be
     for (uint32_t q = 0; q < FIT_PARAM_COUNT; q++)
         if (!(fm_absf(out->intr[q]) <= CORE_LENGTH_MAX)) return false; // non-finite, or too long to square
     for (uint32_t k = 0; k < 3u; k++)
