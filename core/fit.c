@@ -2,9 +2,12 @@
 // Each call to fit_step performs at most the requested number of evaluations, checking the whole-fit
 // budgets and the stage's budget and timeout before each one, so a controller loop stays responsive.
 #include "fit_internal.h" // fit_state, fit_begin, fit_step
-#include "fmath.h"        // fm_isfinite, fm_absf
+#include "fmath.h"        // fm_isfinite, fm_absf, fm_maxf
+#include "geom.h"         // vec3_dot
 
 #define FIT_TRACE_EVERY 8u // accepted improvements between trace rows within a stage
+// A fallback candidate is on the refused one's feature within this many of the larger start width.
+#define FIT_SAME_FEATURE_W 0.75f
 
 static uint64_t now(const fit_state *st) { return st->cfg.now_us ? st->cfg.now_us(st->cfg.clock_ctx) : 0u; }
 
@@ -136,6 +139,9 @@ core_err fit_begin(fit_state *st, const fit_config *cfg, const bins *scan) {
     st->fp_valid = false;
     st->stage_surface = false;
     st->run = st->stage = 0;
+    st->best_run = 0;
+    st->refused_owners = 0;
+    st->fallbacks = 0;
     st->mn.cost_valid = false;
     st->scaled = false;
     {
@@ -230,6 +236,7 @@ static void save_run_best(fit_state *st) {
     for (uint32_t p = 0; p < FIT_PARAMS_MAX; p++) st->best_intr[p] = p <= FIT_RZ ? 0.0f : st->mn.v[p];
     st->best_cost = st->mn.cost;
     st->best_valid = true;
+    st->best_run = st->run;
 }
 
 // A run failed when AUTO's h ended pinned at its floor (the collapse the guard resists) or the
@@ -260,6 +267,63 @@ static int finish(fit_state *st) {
     return FIT_RUNNING;
 }
 
+// True when run j starts on the feature run i started on: its axis within FIT_SAME_FEATURE_W of the
+// larger start width from run i's axis (in-plane distance; neighbouring ridges stand 1.5 w apart or
+// more, duplicates of one feature a spacing or a bin).
+static bool same_feature(const fit_state *st, uint32_t i, uint32_t j) {
+    const fit_start *a = &st->runs[i], *b = &st->runs[j];
+    float d[3], dir[3] = {a->pose.R[0], a->pose.R[3], a->pose.R[6]};
+    for (uint32_t k = 0; k < 3u; k++) d[k] = b->pose.t[k] - a->pose.t[k];
+    float along = vec3_dot(d, dir), off2 = vec3_dot(d, d) - along * along;
+    float lim = FIT_SAME_FEATURE_W * fm_maxf(a->intr[FIT_W], b->intr[FIT_W]);
+    return off2 <= lim * lim;
+}
+
+// The next run of a candidate no refusal has met yet on the refused feature (runs follow the
+// candidates' order: nearest the start point or most significant first), or runs_n when there is none.
+static uint32_t next_unrefused_run(const fit_state *st) {
+    for (uint32_t j = st->run + 1u; j < st->runs_n; j++) {
+        int32_t o = st->runs[j].owner;
+        if (o < 0 || o >= 32 || (st->refused_owners & (1u << (uint32_t)o))) continue;
+        if (same_feature(st, st->refused_run, j)) return j;
+    }
+    return st->runs_n;
+}
+
+// The final step refused AUTO's best (not plausible as a ridge: fit_no_ridge.c). Candidates a few
+// spacings apart on one feature split its evidence, and the chosen one (nearest the start point, or
+// the most significant) may be the weak duplicate whose run ends off the feature: the next other
+// candidate on that feature gets a whole run and final step of its own, up to FIT_FALLBACK_STARTS_MAX
+// of them. Never a candidate on another feature: the user pointed at this one, or it was the most
+// significant, and a neighbour's ridge reported instead would be a wrong measurement, not a fallback. Its
+// best stands alone (a refused best must not win again on cost). True when a fallback run started; when
+// none is left, the first refusal's result is reported, so a fallback never changes why a fit is refused.
+static bool fall_back(fit_state *st) {
+    if (st->cfg.strategy != FIT_STRATEGY_AUTO || st->cfg.has_start || st->aborted) return false;
+    int32_t o = st->runs[st->best_run].owner;
+    if (o < 0 || o >= 32) return false;
+    if (st->refused_owners == 0u) st->refused = st->result, st->refused_run = st->best_run;
+    st->refused_owners |= 1u << (uint32_t)o;
+    uint32_t j = next_unrefused_run(st);
+    if (st->fallbacks >= FIT_FALLBACK_STARTS_MAX || j >= st->runs_n || st->evals >= st->evals_max) {
+        if (st->fallbacks > 0u) { // the first refusal, with the whole fit's trace and totals
+            fit_result *r = &st->result, *f = &st->refused;
+            for (uint32_t k = 0; k < r->trace_n; k++) f->trace[k] = r->trace[k];
+            f->trace_n = r->trace_n, f->evaluations = r->evaluations, f->elapsed_us = r->elapsed_us;
+            *r = *f;
+        }
+        return false;
+    }
+    st->fallbacks++;
+    st->best_valid = false;
+    st->stop = FIT_STOP_NONE;
+    st->result.no_ridge_why = 0;
+    st->run = j;
+    start_run(st);
+    st->phase = FIT_PHASE_STAGE;
+    return true;
+}
+
 // Up to `units` steps of the final measures (core/fit_result.c).
 static int final_slice(fit_state *st, uint32_t units) {
     uint64_t t_call = now(st);
@@ -268,6 +332,7 @@ static int final_slice(fit_state *st, uint32_t units) {
         int r = fit_final_step(st);
         if (r == FIT_RUNNING) continue;
         if (r == CORE_ERR_NO_RIDGE) {
+            if (fall_back(st)) return FIT_RUNNING;
             st->phase = FIT_PHASE_NO_RIDGE;
             st->result.stop = FIT_STOP_NO_RIDGE;
             return CORE_ERR_NO_RIDGE;

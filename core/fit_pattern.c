@@ -10,6 +10,12 @@
 
 // Halvings counted for the progress estimate (a step 2^64 times its tolerance is never reached).
 #define FIT_HALVINGS_MAX 64u
+// A trial counts as better only when it lowers the cost by more than this fraction of it: the cost is
+// a float sum over hundreds to thousands of points, whose rounding alone moves it by about 1e-6 of
+// its value, so a smaller "gain" is noise. Without the margin a parameter the objective barely sees (the
+// template sliding along its own axis) keeps winning such gains, doubling its step each time, and the
+// stage never converges: hundreds of evaluations for a change in the seventh digit.
+#define FIT_GAIN_REL_MIN 1e-5f
 
 static uint32_t next_free(uint32_t mask, uint32_t k) {
     for (uint32_t i = 1; i <= FIT_PARAM_COUNT; i++) {
@@ -90,7 +96,7 @@ int fit_min_iterate(fit_state *st) {
         float c, M;
         core_err e = fit_evaluate(st, trial, st->stage_m, st->stage_sub, &c, &M, &buf);
         if (e != CORE_OK) return e;
-        if (c < mn->cost) {
+        if (c < mn->cost - FIT_GAIN_REL_MIN * mn->cost) {
             mn->v[k] = trial_k;
             mn->cost = c;
             mn->M = M;

@@ -12,6 +12,9 @@
 
 // Multi-start runs AUTO may try (the chosen candidate, then yaw perturbations, then other candidates).
 #define FIT_RUNS_MAX (FIT_CANDIDATES_MAX + 2u)
+// Other candidates AUTO fits after the final step refused the chosen one (fit.c): each is a whole run
+// and final step, so the bound keeps a refused fit within (1 + this) fits' time.
+#define FIT_FALLBACK_STARTS_MAX 2u
 
 
 typedef enum fit_phase {
@@ -224,6 +227,14 @@ typedef struct fit_state {
     pose best_pose;
     float best_intr[FIT_PARAMS_MAX];
     bool run_best_valid;
+    uint32_t best_run;           // the run the best came from
+
+    // Fallback after a refusal of the final step (fit.c): the candidates (tags, as bits) refused so far,
+    // how many fallback runs were started, and the first refusal's result, reported if all are refused.
+    uint32_t refused_owners;
+    uint32_t refused_run;        // the run of the first refusal: fallbacks stay on its feature
+    uint32_t fallbacks;
+    fit_result refused;
 
     // Template buffers: tmpl[tcur] holds the sample for (tkey, tkey_m); the other takes trials.
     ridge_template tmpl[2];
