@@ -96,6 +96,7 @@ static core_err lm_iterate(fit_state *st, fit_lm_outcome *out) {
         core_err e = fit_footprint_normal_eq(st, mn->v, np, mn->lm_idx, mn->lm_A, mn->lm_b);
         if (e != CORE_OK) return e;
         mn->lm_have = true;
+        mn->lm_hold_s = false;
         mn->lm_passes++;
         for (uint32_t k = 0; k < np; k++) {
             uint32_t p = mn->lm_idx[k];
@@ -127,6 +128,7 @@ static core_err lm_iterate(fit_state *st, fit_lm_outcome *out) {
     for (uint32_t k = 0; k < np; k++) {
         uint32_t p = mn->lm_idx[k];
         if (!(mn->free_mask & FIT_BIT(p))) continue; // locked since the equations were built
+        if (p == FIT_S && mn->lm_hold_s) continue;
         trial[p] = fm_clampf(mn->v[p] + x[k], mn->lo[p], mn->hi[p]);
         float dv = fm_absf(trial[p] - mn->v[p]);
         small &= dv < mn->tol[p];
@@ -146,6 +148,16 @@ static core_err lm_iterate(fit_state *st, fit_lm_outcome *out) {
         mn->lm_have = false;
         *out = (small && mn->lm_lambda < 1.0f) ? polish(st) : FIT_LM_GO_ON; // a heavily damped step is short, not converged
         return CORE_OK;
+    }
+    // A trial the objective cannot take at all (infeasible, not merely worse) while the fullness moves:
+    // its step crossed where the profile family has no shape (on coverage/29 of the corpus a fullness
+    // step of 0.03 already, while the same step of the other parameters halves the cost). Damping would
+    // shorten every step for it, to nothing (four passes, then a pattern search of some 200
+    // evaluations): this pass's trials leave the fullness where it is instead, at the same damping;
+    // the next pass has it again.
+    if (!(c < FIT_COST_INFEASIBLE) && !mn->lm_hold_s && (mn->free_mask & FIT_BIT(FIT_S))) {
+        mn->lm_hold_s = true;
+        return *out = FIT_LM_GO_ON, CORE_OK;
     }
     mn->lm_lambda *= FIT_LM_LAMBDA_UP;
     *out = (small || mn->lm_lambda > FIT_LM_LAMBDA_MAX) ? polish(st) : FIT_LM_GO_ON;

@@ -1,7 +1,8 @@
 // Coordinate-descent pattern search, one evaluation per call so a fit runs in bounded slices.
 // Each free parameter in turn is tried at v + step, then v - step; a success keeps going the same way
-// with the step doubled (up to step_max), a failure on both sides halves the step and moves on.
-// Converged when every free step is below its tolerance. No allocation, no gradients: M is not smooth
+// with the step doubled (up to step_max), a failure on both sides halves the step and moves on, to
+// the next parameter whose step is not yet below its tolerance. Converged when every free step is
+// below its tolerance; a success must clear FIT_GAIN_REL_MIN of the cost. No allocation, no gradients: M is not smooth
 // (nearest-point switches), so a derivative-free search is the robust choice. The surface-only stages'
 // least squares is smooth enough for Levenberg-Marquardt steps (fit_lm.c); fit.c chooses between the
 // two for each stage and hands the stage over to this search (fit_min_take_over) when LM gives up.
@@ -57,6 +58,17 @@ static bool converged(const fit_minimiser *mn) {
     return true;
 }
 
+// The next free parameter after k whose step has not yet fallen below its tolerance: one that has
+// converged is not tried again at steps below what the stage asks for (each such try costs two
+// evaluations per sweep, dozens while one last parameter halves its way down). k when none.
+static uint32_t next_open(const fit_minimiser *mn, uint32_t k) {
+    for (uint32_t i = 1; i <= FIT_PARAM_COUNT; i++) {
+        uint32_t j = (k + i) % FIT_PARAM_COUNT;
+        if ((mn->free_mask & FIT_BIT(j)) && mn->step[j] >= mn->tol[j]) return j;
+    }
+    return k;
+}
+
 // Gives up on the current parameter for this visit and moves to the next one.
 static void fail_move(fit_minimiser *mn) {
     if (!mn->succeeded && mn->dir > 0) {
@@ -65,7 +77,7 @@ static void fail_move(fit_minimiser *mn) {
     }
     mn->step[mn->k] *= 0.5f;
     if (mn->halved[mn->k] < mn->need[mn->k]) mn->halved[mn->k]++;
-    mn->k = next_free(mn->free_mask, mn->k);
+    mn->k = next_open(mn, mn->k);
     mn->dir = 1;
     mn->succeeded = false;
 }

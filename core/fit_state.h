@@ -89,6 +89,7 @@ typedef struct fit_minimiser {
     // Levenberg-Marquardt (fit_lm.c) of the surface-only stages instead of the pattern search.
     bool lm;                        // this stage runs it
     bool lm_have;                   // A, b hold the normal equations at v
+    bool lm_hold_s;                 // this pass's trials leave the fullness where it is (fit_lm.c)
     uint32_t lm_np;                 // free parameters, in lm_idx
     uint8_t lm_idx[FIT_PARAMS_MAX];
     uint32_t lm_passes;             // normal-equation passes so far
