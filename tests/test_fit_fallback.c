@@ -56,21 +56,23 @@ static int begin_with_duplicate(const synth_truth *t, float away) {
     return 0;
 }
 
-static int run_to_end(fit_result *r) {
-    int s = FIT_RUNNING;
-    for (uint32_t i = 0; i < 100000u && s == FIT_RUNNING; i++) s = fit_step(&fh_state, 64);
+// The ridge with the duplicate in front and the chosen candidate `away` widths across, fitted to the
+// end: the last fit_step status (-1 when it could not be set up).
+static int fit_with_duplicate(float away, synth_truth *t, fit_result *r) {
+    synth_spec s;
+    ridge_spec(&s);
+    memset(r, 0, sizeof *r);
+    if (fh_load(&s, t) != 0 || begin_with_duplicate(t, away) != 0) return -1;
+    int st = FIT_RUNNING;
+    for (uint32_t i = 0; i < 100000u && st == FIT_RUNNING; i++) st = fit_step(&fh_state, 64);
     fit_get_result(&fh_state, r);
-    return s;
+    return st;
 }
 
 static void weak_duplicate_falls_back(void) {
-    synth_spec s;
-    ridge_spec(&s);
     synth_truth t;
-    CHECK(fh_load(&s, &t) == 0);
-    CHECK(begin_with_duplicate(&t, 0.0f) == 0);
     fit_result r;
-    int st = run_to_end(&r);
+    int st = fit_with_duplicate(0.0f, &t, &r);
     printf("  fallback: status %d h %.4f/%.4f w %.4f/%.4f runs ended in %u%s%s\n", st, r.h, t.h, r.w, t.w,
            r.trace_n ? r.trace[r.trace_n - 1u].run : 99u, r.no_ridge_why ? ", " : "", r.no_ridge_why ? r.no_ridge_why : "");
     CHECK(st == CORE_OK);
@@ -81,13 +83,9 @@ static void weak_duplicate_falls_back(void) {
 
 // The only other candidate stands on another feature (3 widths away): no fallback, the duplicate's refusal.
 static void other_feature_is_no_fallback(void) {
-    synth_spec s;
-    ridge_spec(&s);
     synth_truth t;
-    CHECK(fh_load(&s, &t) == 0);
-    CHECK(begin_with_duplicate(&t, 3.0f) == 0);
     fit_result r;
-    int st = run_to_end(&r);
+    int st = fit_with_duplicate(3.0f, &t, &r);
     printf("  other feature: status %d, %s\n", st, r.no_ridge_why ? r.no_ridge_why : "-");
     CHECK(st == CORE_ERR_NO_RIDGE && r.no_ridge_why != NULL);
     CHECK(fh_state.fallbacks == 0u);
