@@ -279,12 +279,17 @@ static bool same_feature(const fit_state *st, uint32_t i, uint32_t j) {
     return off2 <= lim * lim;
 }
 
+_Static_assert(FIT_CANDIDATES_MAX <= 32u, "refused_owners holds one bit per candidate tag");
+
+// The bit of a run's candidate tag in refused_owners; 0 for a run of no candidate.
+static uint32_t owner_bit(int32_t o) { return o >= 0 && o < (int32_t)FIT_CANDIDATES_MAX ? 1u << (uint32_t)o : 0u; }
+
 // The next run of a candidate no refusal has met yet on the refused feature (runs follow the
 // candidates' order: nearest the start point or most significant first), or runs_n when there is none.
 static uint32_t next_unrefused_run(const fit_state *st) {
     for (uint32_t j = st->run + 1u; j < st->runs_n; j++) {
-        int32_t o = st->runs[j].owner;
-        if (o < 0 || o >= 32 || (st->refused_owners & (1u << (uint32_t)o))) continue;
+        uint32_t bit = owner_bit(st->runs[j].owner);
+        if (bit == 0u || (st->refused_owners & bit)) continue;
         if (same_feature(st, st->refused_run, j)) return j;
     }
     return st->runs_n;
@@ -299,13 +304,14 @@ static uint32_t next_unrefused_run(const fit_state *st) {
 // best stands alone (a refused best must not win again on cost). True when a fallback run started; when
 // none is left, the first refusal's result is reported, so a fallback never changes why a fit is refused.
 static bool fall_back(fit_state *st) {
-    if (st->cfg.strategy != FIT_STRATEGY_AUTO || st->cfg.has_start || st->aborted) return false;
-    int32_t o = st->runs[st->best_run].owner;
-    if (o < 0 || o >= 32) return false;
+    if (st->cfg.strategy != FIT_STRATEGY_AUTO || st->cfg.has_start) return false;
+    uint32_t bit = owner_bit(st->runs[st->best_run].owner);
     if (st->refused_owners == 0u) st->refused = st->result, st->refused_run = st->best_run;
-    st->refused_owners |= 1u << (uint32_t)o;
-    uint32_t j = next_unrefused_run(st);
-    if (st->fallbacks >= FIT_FALLBACK_STARTS_MAX || j >= st->runs_n || st->evals >= st->evals_max) {
+    st->refused_owners |= bit;
+    uint32_t j = bit ? next_unrefused_run(st) : st->runs_n;
+    bool out_of_time = st->cfg.time_us_max > 0u && now(st) - st->t0 >= st->cfg.time_us_max;
+    if (st->aborted || out_of_time || st->fallbacks >= FIT_FALLBACK_STARTS_MAX || j >= st->runs_n ||
+        st->evals >= st->evals_max) {
         if (st->fallbacks > 0u) { // the first refusal, with the whole fit's trace and totals
             fit_result *r = &st->result, *f = &st->refused;
             for (uint32_t k = 0; k < r->trace_n; k++) f->trace[k] = r->trace[k];

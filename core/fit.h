@@ -296,7 +296,8 @@ core_err fit_get_result(const fit_state *st, fit_result *out);
 typedef struct fit_progress_info {
     uint32_t stage;       // index in the strategy's stage table (fit_strategy_stages)
     uint32_t stages_n;    // stages in that table
-    uint32_t run;         // multi-start run, from 0 (AUTO starts another only when a run failed)
+    uint32_t run;         // multi-start run, from 0 (AUTO starts another when a run failed, or when the
+                          // final step refused its candidate: the next on that feature, fit.c)
     uint32_t runs_n;      // runs prepared (most fits use only the first)
     uint32_t evaluations; // objective evaluations so far (the fit's evals_max counts these)
     uint16_t permille;    // 0..999 while running: (stage + fraction of the stage) / stages_n of the current
