@@ -1,9 +1,8 @@
 // Coordinate-descent pattern search, one evaluation per call so a fit runs in bounded slices.
 // Each free parameter in turn is tried at v + step, then v - step; a success keeps going the same way
-// with the step doubled (up to step_max), a failure on both sides halves the step and moves on
-// (finishing a stage LM handed over: to the next parameter whose step is not yet below its
-// tolerance). Converged when every free step is below its tolerance; a success must clear
-// FIT_GAIN_REL_MIN of the cost. No allocation, no gradients: M is not smooth
+// with the step doubled (up to step_max), a failure on both sides halves the step and moves on.
+// Converged when every free step is below its tolerance; a success must clear FIT_GAIN_REL_MIN of
+// the cost. No allocation, no gradients: M is not smooth
 // (nearest-point switches), so a derivative-free search is the robust choice. The surface-only stages'
 // least squares is smooth enough for Levenberg-Marquardt steps (fit_lm.c); fit.c chooses between the
 // two for each stage and hands the stage over to this search (fit_min_take_over) when LM gives up.
@@ -46,35 +45,17 @@ void fit_min_start(fit_state *st, uint32_t free_mask, float step_scale, float to
     mn->dir = 1;
     mn->succeeded = false;
     mn->cost_valid = false;
-    mn->polish = false;
 }
 
-// The polish after LM: every step a few tolerances, and only open parameters visited (next_open).
 void fit_min_take_over(fit_state *st, float steps_in_tol) {
     fit_minimiser *mn = &st->mn;
     for (uint32_t p = 0; p < FIT_PARAM_COUNT; p++) mn->step[p] = fm_minf(steps_in_tol * mn->tol[p], st->step_max[p]);
-    mn->polish = true;
 }
 
 static bool converged(const fit_minimiser *mn) {
     for (uint32_t p = 0; p < FIT_PARAM_COUNT; p++)
         if ((mn->free_mask & FIT_BIT(p)) && mn->step[p] >= mn->tol[p]) return false;
     return true;
-}
-
-// The next free parameter after k whose step has not yet fallen below its tolerance: one that has
-// converged is not tried again at steps below what the stage asks for (each such try costs two
-// evaluations per sweep, dozens while one last parameter halves its way down). Only in the polish
-// after LM (fit_min_take_over): it starts every step at FIT_HANDOVER_STEP tolerances, near the
-// optimum, where the sub-tolerance tries gain nothing. The coarse stages keep them: there they still
-// refine the start the next stage takes (skipping them there too changed most results of the corpus).
-// k when none.
-static uint32_t next_open(const fit_minimiser *mn, uint32_t k) {
-    for (uint32_t i = 1; i <= FIT_PARAM_COUNT; i++) {
-        uint32_t j = (k + i) % FIT_PARAM_COUNT;
-        if ((mn->free_mask & FIT_BIT(j)) && mn->step[j] >= mn->tol[j]) return j;
-    }
-    return k;
 }
 
 // Gives up on the current parameter for this visit and moves to the next one.
@@ -85,7 +66,7 @@ static void fail_move(fit_minimiser *mn) {
     }
     mn->step[mn->k] *= 0.5f;
     if (mn->halved[mn->k] < mn->need[mn->k]) mn->halved[mn->k]++;
-    mn->k = mn->polish ? next_open(mn, mn->k) : next_free(mn->free_mask, mn->k);
+    mn->k = next_free(mn->free_mask, mn->k);
     mn->dir = 1;
     mn->succeeded = false;
 }

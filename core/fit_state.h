@@ -81,7 +81,6 @@ typedef struct fit_minimiser {
     uint32_t k;                 // parameter under trial
     int32_t dir;                // +1 then -1
     bool succeeded;             // the current parameter improved during this visit
-    bool polish;                // finishing a stage LM handed over (fit_min_take_over)
     float cost;                 // objective at v
     float M;                    // plain M at v
     bool cost_valid;
