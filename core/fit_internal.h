@@ -49,6 +49,13 @@ core_err fit_footprint_normal_eq(fit_state *st, const float v[FIT_PARAMS_MAX], u
 // plane (pairs: how many).
 // Not counted as an evaluation. Zeros when v is infeasible. Returns CORE_OK.
 #define FIT_NEIGHBOUR_GAP 1.5f
+// Estimates st->ls_noise, the scan noise's covariance S in the profile plane of T(v), from half the
+// squared differences of neighbouring points' signed orthogonal residuals (pairs as
+// fit_footprint_residual_stats's, over the whole least squares, not the base alone: a smooth misfit of
+// the profile cancels in the differences, noise does not), regressed on each pair's normal n as
+// n^T S n. Zeros (no noise part taken off) when the pairs do not determine it (too few, normals all
+// alike). Not counted as an evaluation. Returns CORE_OK.
+core_err fit_ls_noise_estimate(fit_state *st, const float v[FIT_PARAMS_MAX]);
 typedef struct fit_residual_stats {
     uint32_t n, pairs;
     float ss, rho;

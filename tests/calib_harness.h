@@ -97,6 +97,46 @@ static int calib_run(synth_scanner scanner, double noise, double grid, int n, ca
     return 0;
 }
 
+// The noise's own part of the mean error: each seed's scan fitted noise-free and at `noise`, the same
+// part, pose and sampling, so the template family's own misfit of the profile (the noise-free bias)
+// cancels in each pair and the difference is what the noise adds. Mean and standard error of the
+// paired differences of h and w over n seeds (<= CALIB_N_MAX); returns 0, or -1 when a scan could not
+// be made or a fit failed.
+typedef struct calib_noise_part {
+    int n;
+    double dh, dw;       // mean of (noisy error - noise-free error), mm
+    double dh_se, dw_se; // its standard error, mm
+} calib_noise_part;
+
+static int calib_fit_error(synth_scanner scanner, double noise, double grid, int i, fh_err *e) {
+    synth_spec s;
+    calib_scene(scanner, noise, grid, i, &s);
+    synth_truth t;
+    if (fh_load(&s, &t)) return -1;
+    fit_config c;
+    fh_config(&c, FIT_STRATEGY_AUTO);
+    if (scanner == SYNTH_SCANNER_CMM) c.probe = (ridge_probe)s.output, c.tip_r = (float)s.tip_r;
+    fit_result r;
+    if (fh_run(&c, &r, 256) != CORE_OK) return -1;
+    *e = fh_compare(&r, &t);
+    return 0;
+}
+
+static int calib_noise_run(synth_scanner scanner, double noise, double grid, int n, calib_noise_part *o) {
+    double sh = 0, sw = 0, sh2 = 0, sw2 = 0;
+    if (n < 2 || n > CALIB_N_MAX) return -1;
+    for (int i = 0; i < n; i++) {
+        fh_err clean, noisy;
+        if (calib_fit_error(scanner, 0.0, grid, i, &clean) || calib_fit_error(scanner, noise, grid, i, &noisy)) return -1;
+        double dh = noisy.dh - clean.dh, dw = noisy.dw - clean.dw;
+        sh += dh, sw += dw, sh2 += dh * dh, sw2 += dw * dw;
+    }
+    o->n = n;
+    o->dh = sh / n, o->dw = sw / n;
+    o->dh_se = sqrt((sh2 - n * o->dh * o->dh) / (n - 1) / n), o->dw_se = sqrt((sw2 - n * o->dw * o->dw) / (n - 1) / n);
+    return 0;
+}
+
 // The figures for one measure: the scatter over the reported sigma within 0.8-1.25, and the
 // mean error within 3 standard errors of zero or within 0.1 % of the true value.
 #define CALIB_RATIO_LO 0.8
@@ -129,6 +169,22 @@ static calib_verdict calib_judge(const char *label, double noise, const calib_st
                label, noise, k ? 'w' : 'h', ratio[k], rok[k] ? "PASS" : "FAIL", bias[k], se[k], 100.0 * bias[k] / truth[k],
                bok[k] ? "PASS" : "FAIL");
     return v;
+}
+
+// The mean-error figure on the noise's own part (3 standard errors or 0.1 %), one gate line
+// per measure; whether each is met in *h_ok, *w_ok.
+static void calib_judge_noise(const char *label, double noise, const calib_noise_part *o, double h_true, double w_true,
+                              int *h_ok, int *w_ok) {
+    const double m[2] = {o->dh, o->dw}, se[2] = {o->dh_se, o->dw_se}, truth[2] = {h_true, w_true};
+    int ok[2];
+    for (int k = 0; k < 2; k++) {
+        ok[k] = calib_bias_ok(m[k], se[k] > 0 ? m[k] / se[k] : 0.0, truth[k]);
+        printf("  gate %-5s noise %.2f %c, the noise's part (paired with noise-free, %d seeds): mean error %+.5f mm ="
+               " %+.2f se = %+.3f %% %s (3 se or 0.1 %%)\n",
+               label, noise, k ? 'w' : 'h', o->n, m[k], se[k] > 0 ? m[k] / se[k] : 0.0, 100.0 * m[k] / truth[k],
+               ok[k] ? "PASS" : "FAIL");
+    }
+    *h_ok = ok[0], *w_ok = ok[1];
 }
 
 static void calib_print(const char *label, double noise, const calib_stats *o) {

@@ -1,21 +1,24 @@
 // Goal: the reported h_sigma, w_sigma are calibrated (the scatter of h and w over seeded scans matches
 // them) and h, w are unbiased, on both scanner types; U95 follows from the degrees of freedom.
-// Method: calib_harness.h's seeded scenes (cosine ridge h 2 w 3, random pose, noise 0.05 mm) on the
-// touch-probe grid and the laser; CALIB_N (50) fits per scanner, the least. Figures, the
-// issue's own (calib_judge): scatter over the rms reported sigma within 0.8-1.25 (the 1-D estimate
-// before gave 1.6-1.7: caught), asserted on both scanners for h and w; mean error within 3 standard
-// errors or 0.1 %: met by the laser's w (+2.0 se), asserted there. NOT met, asserted at the present
-// state so that a regression shows: h on both scanners (+0.38 % probe, +0.27 % laser, 9-13 se) and
-// the probe's w (-0.15 %, -3.2 se). Cause of h's (measured offline on the profile alone, the
-// fit's own point set): the 11-point family's nearest member to a raised cosine reads its crest
-// +0.21 % high under any point set or foot band (tests/test_profile_bias.c: the crest on a knot), and
-// the orthogonal distances add a bias growing with sigma^2 (noise along z, offline on the profile
-// alone: +1.6 % of h at 0.2 mm, about +0.1 % at 0.05 mm; vertical residuals, the maximum-likelihood
-// ones for noise along z, leave only the family's +0.2 %; a first-order kappa sigma_t^2 / 2 correction
-// of the orthogonal distance removes a seventh of it). The probe's w bias was -0.09 % at 100 seeds. The large set (100 seeds per set, noise 0.2 mm too) is `make bench`
-// (tests/bench/bench_uncertainty.c), which prints the same gate lines.
+// Method: calib_harness.h's seeded scenes (cosine ridge h 2 w 3, random pose) on the touch-probe grid
+// and the laser; CALIB_N (50) fits per scanner, the least.
+// - At noise 0.05 mm (calib_judge, the figures): scatter over the rms reported sigma within
+//   0.8-1.25 (the 1-D estimate before gave 1.6-1.7: caught), asserted on both scanners for h and w;
+//   mean error within 3 standard errors or 0.1 %: asserted where met (the probe's w, the laser's w);
+//   h is not met yet on either scanner (+0.27 %, 9 se): the template family's own misfit of a clean
+//   cosine (noise-free it reads +0.23 %: tests/test_profile_bias.c's work), asserted at a present bound
+//   so that a regression shows.
+// - The noise's own part (calib_noise_run: each seed fitted noise-free and at 0.2 mm, the family's
+//   misfit cancelling in each pair), gate lines printed. Orthogonal residuals read h high by it,
+//   growing with sigma^2: +1.0 % (10 se) on the probe at 0.2 mm before fit_cost.c took the noise's
+//   expected square off the least squares; now +0.38 % (2.9 se: the figure is met, asserted below
+//   through a bound of 0.5 % that the old bias breaks), w +0.03 %. The laser's h is not met: +0.35 %
+//   (3.9 se, unchanged: its oblique noise along the crest's tangent, a bend's bias the squares do not
+//   see), asserted at that bound; w met on both (laser +0.35 %, 1.6 se).
+// The large set (100 seeds per set, noise 0.2 mm too) is `make bench` (tests/bench/bench_uncertainty.c),
+// which prints the same gate lines.
 #include "tests/check.h"         // RUN, CHECK
-#include "tests/calib_harness.h" // calib_run, calib_print
+#include "tests/calib_harness.h" // calib_run, calib_print, calib_judge, calib_noise_run, calib_judge_noise
 #include "core/fit_cov.h"        // fit_student_t95
 
 #define CALIB_N 50
@@ -36,8 +39,22 @@ static void calibrated(synth_scanner scanner, const char *label, double grid, do
     else CHECK(v.w_bias_ok);
 }
 
-static void touch_probe_calibrated(void) { calibrated(SYNTH_SCANNER_CMM, "probe", 0.5, 0.0045, 0.002); }
+static void touch_probe_calibrated(void) { calibrated(SYNTH_SCANNER_CMM, "probe", 0.5, 0.0035, 0.0); }
 static void laser_calibrated(void) { calibrated(SYNTH_SCANNER_LASER, "laser", 0.3, 0.0035, 0.0); }
+
+// The noise's own part of the mean error at 0.2 mm, paired with the noise-free fits: |h's| within
+// h_rel of the truth, w's the figure.
+static void noise_unbiased(synth_scanner scanner, const char *label, double grid, double h_rel) {
+    calib_noise_part o = {0, 0.0, 0.0, 0.0, 0.0};
+    CHECK(calib_noise_run(scanner, 0.2, grid, CALIB_N, &o) == 0);
+    int h_ok = 0, w_ok = 0;
+    calib_judge_noise(label, 0.2, &o, CALIB_H, CALIB_W, &h_ok, &w_ok);
+    CHECK(fabs(o.dh) <= h_rel * CALIB_H);
+    CHECK(w_ok);
+}
+
+static void touch_probe_noise_unbiased(void) { noise_unbiased(SYNTH_SCANNER_CMM, "probe", 0.5, 0.005); }
+static void laser_noise_unbiased(void) { noise_unbiased(SYNTH_SCANNER_LASER, "laser", 0.3, 0.005); }
 
 // Student's t at 95 %: the table's values, the series within 2e-4 of the exact t from 10 degrees up,
 // and the normal 1.96 in the limit.
@@ -110,5 +127,7 @@ int main(void) {
     RUN(u95_and_locks);
     RUN(touch_probe_calibrated);
     RUN(laser_calibrated);
+    RUN(touch_probe_noise_unbiased);
+    RUN(laser_noise_unbiased);
     CHECK_EXIT();
 }

@@ -6,7 +6,9 @@
 // mean fit time, then the figures as gate lines (scatter / sigma within 0.8-1.25; mean error
 // within 3 standard errors or 0.1 %) and a count of those met. Exits non-zero when a scan cannot be
 // made or a fit fails; the figures are reported, not asserted (test_uncertainty asserts the small set).
-#include "tests/calib_harness.h" // calib_run, calib_print
+// Last, the noise's own part of the mean error at 0.2 mm per scanner (calib_noise_run: each seed also
+// fitted noise-free, so the template family's own misfit cancels), with the same mean-error figure.
+#include "tests/calib_harness.h" // calib_run, calib_print, calib_judge, calib_noise_run, calib_judge_noise
 
 #define BENCH_CALIB_N 100
 
@@ -25,6 +27,16 @@ int main(void) {
             calib_verdict v = calib_judge(label, noise[j], &o, CALIB_H, CALIB_W);
             met += v.h_ratio_ok + v.w_ratio_ok + v.h_bias_ok + v.w_bias_ok, gates += 4;
         }
+    for (int k = 0; k < 2; k++) {
+        calib_noise_part o = {0, 0.0, 0.0, 0.0, 0.0};
+        int h_ok = 0, w_ok = 0;
+        if (calib_noise_run(k ? SYNTH_SCANNER_LASER : SYNTH_SCANNER_CMM, 0.2, k ? 0.3 : 0.5, BENCH_CALIB_N, &o) != 0) {
+            status = 1;
+            continue;
+        }
+        calib_judge_noise(k ? "laser" : "probe", 0.2, &o, CALIB_H, CALIB_W, &h_ok, &w_ok);
+        met += h_ok + w_ok, gates += 2;
+    }
     printf("uncertainty calibration: %d of %d figures met\n", met, gates);
     return status;
 }
