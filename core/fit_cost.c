@@ -97,7 +97,6 @@ void fit_profile_init(fit_state *st) {
     ridge_template *t = &st->tmpl[0];
     st->tkey_valid[0] = false;
     st->unit_n = 0;
-    st->ls_noise[0] = st->ls_noise[1] = st->ls_noise[2] = 0.0f; // no noise part until a stage estimates it
     st->ps.valid = st->ps_dh.valid = st->ps_dw.valid = st->ps_ds.valid = st->ps_s0.valid = false;
     // A fixed valid shape: the sampler cannot refuse it (unit_n = 0 would make every residual |z|).
     if (ridge_sample(&s, FIT_SURFACE_M, t) != CORE_OK || t->prof_n < 2u) return;
@@ -252,47 +251,6 @@ static inline float profile_distance(const fit_state *st, float y, float z, floa
     return profile_nearest(&st->ps, y, z, cap, &ny, &nz);
 }
 
-// The noise's part of the least squares. Orthogonal distances see a point's noise only across the
-// profile, n^T S n for the unit normal n there (S: st->ls_noise), and unless the noise is isotropic
-// that depends on the slope: a height map's noise is vertical, n^T S n = sigma^2 cos^2 of the slope,
-// smaller on steeper flanks, so the sum of squares could buy part of the noise away by steepening the
-// template (h read high, growing with sigma^2: +1 % at 0.2 mm on a 2 mm cosine, +13 % on a trapezoid
-// at 15-20 % of h). Each point's term therefore loses its expected noise square at the template's
-// normal under it (a corrected score for errors in variables): the expected sum no longer depends on
-// where the noise lies against the slope, and the weights stay one, so a profile the family cannot
-// follow is fitted as before (reweighting by 1 / n^T S n, the likelihood's, moved such fits by 30 %).
-
-// n^T S n for the unit normal of segment k of *pf (n = (-ez, ey) / |e|).
-static float segment_noise(const fit_state *st, const fit_profile *pf, uint32_t k) {
-    const float *S = st->ls_noise;
-    float ey = pf->ey[k], ez = pf->ez[k], L2 = ey * ey + ez * ez;
-    if (!(L2 > 0.0f)) return S[1];
-    return (S[0] * ez * ez + S[1] * ey * ey - 2.0f * S[2] * ey * ez) / L2;
-}
-
-// At vertex i: the mean of the segments meeting there (beyond the ends: the flat base's, S_zz).
-static float vertex_noise(const fit_state *st, const fit_profile *pf, uint32_t i) {
-    float a = i > 0u ? segment_noise(st, pf, i - 1u) : st->ls_noise[1];
-    float c = i + 1u < pf->n ? segment_noise(st, pf, i) : st->ls_noise[1];
-    return 0.5f * (a + c);
-}
-
-// The expected noise square across *pf at across position y, interpolated between the vertices so it
-// changes continuously with y and the shape, and its derivative in y (*dq).
-static float noise_across(const fit_state *st, const fit_profile *pf, float y, float *dq) {
-    uint32_t n = pf->n;
-    *dq = 0.0f;
-    if (n < 2u) return st->ls_noise[1];
-    if (y <= pf->y[0]) return vertex_noise(st, pf, 0u);
-    if (y >= pf->y[n - 1u]) return vertex_noise(st, pf, n - 1u);
-    uint32_t k = fit_profile_segment(pf, y);
-    float ey = pf->ey[k], q0 = vertex_noise(st, pf, k), q1 = vertex_noise(st, pf, k + 1u);
-    if (!(ey > 0.0f)) return q0;
-    float f = fm_clampf((y - pf->y[k]) / ey, 0.0f, 1.0f);
-    *dq = (q1 - q0) / ey;
-    return q0 + f * (q1 - q0);
-}
-
 // The template's footprint in its bent local frame, shared by every footprint loop so they select the
 // same points: |x| <= len/2 and |y - bend(x)| <= a/2, the bend being the trajectory offset
 // w1(x) c1 + w3(x) c3 with w1 = x (x - len/2) / L2, w3 = x (x + len/2) / L2 (L2 = len^2 / 2), i.e.
@@ -445,8 +403,6 @@ static float footprint_term(fit_state *st, const pose *ps, const float v[FIT_PAR
     float sum = 0.0f;
     uint32_t count = 0, under = 0;
     const bool surface_ls = squared && st->stage_surface;
-    // The stage's first evaluation fixes the noise part with its point set (fit_ls_noise_estimate).
-    if (surface_ls && st->ls_ref == 0u) (void)fit_ls_noise_estimate(st, v);
     ls_select sel;
     ls_select_of(st, &sel);
     sel.fixed = sel.fixed && surface_ls;
@@ -456,10 +412,8 @@ static float footprint_term(fit_state *st, const pose *ps, const float v[FIT_PAR
         under++;
         float zl = hs * lz;
         if (zl > foot_lo && zl < foot_hi && fm_absf(ly) < foot_y) continue;
-        float lim = surface_ls ? FIT_HUBER_FAR * cap : cap, dq;
-        float d = profile_distance(st, ly, lz, lim);
+        float d = profile_distance(st, ly, lz, surface_ls ? FIT_HUBER_FAR * cap : cap);
         sum += surface_ls ? huber_loss(d, cap) : squared ? d * d : d;
-        if (surface_ls && d < lim) sum -= noise_across(st, &st->ps, ly, &dq); // the noise's part (above)
         count++;
     }
     *count_out = count;
@@ -609,31 +563,11 @@ static void bend_gauge_rows(const float v[FIT_PARAMS_MAX], uint32_t np, const ui
 #define FIT_LM_DS 0.01f
 #define FIT_LM_DANGLE 1e-3f
 
-// The profiles of the shape's forward differences (fit_footprint_normal_eq) and their steps.
-typedef struct noise_diff {
-    const fit_profile *dh, *dw, *ds, *s0;
-    float h, w, s;
-} noise_diff;
-
-// d/dp of the noise part noise_across at across position y: through y for the pose (dy: d y / dp) and
-// the bend, by the shape's forward differences for h, w and fullness; dq its derivative in y.
-static float noise_deriv(const fit_state *st, uint32_t p, float y, float dq, float dy, float w1, float w3,
-                         const noise_diff *df) {
-    float q, q1, unused;
-    if (p <= FIT_RZ) return dq * dy;
-    if (p == FIT_C1Y) return -dq * w1;
-    if (p == FIT_C3Y) return -dq * w3;
-    if (p != FIT_H && p != FIT_W && p != FIT_S) return 0.0f; // c1z, c3z move no point across; a, len none
-    const fit_profile *base = p == FIT_S ? df->s0 : &st->ps, *moved = p == FIT_H ? df->dh : p == FIT_W ? df->dw : df->ds;
-    q = noise_across(st, base, y, &unused);
-    q1 = noise_across(st, moved, y, &unused);
-    return (q1 - q) / (p == FIT_H ? df->h : p == FIT_W ? df->w : df->s);
-}
-
-core_err fit_footprint_normal_eq(fit_state *st, const float v[FIT_PARAMS_MAX], uint32_t np,
-                                 const uint8_t idx[FIT_PARAMS_MAX], float A[FIT_PARAMS_MAX * FIT_PARAMS_MAX],
-                                 float b[FIT_PARAMS_MAX]) {
-    st->evals++;
+// fit_footprint_normal_eq's pass; with u (2 x np, row-major), also each point's squared residual d^2
+// times (J u_k)^2 into acc[k], d^2 into acc[2] and the count into acc[3].
+static core_err normal_eq_pass(fit_state *st, const float v[FIT_PARAMS_MAX], uint32_t np,
+                               const uint8_t idx[FIT_PARAMS_MAX], float A[FIT_PARAMS_MAX * FIT_PARAMS_MAX],
+                               float b[FIT_PARAMS_MAX], const float *u, float acc[4]) {
     for (uint32_t k = 0; k < np * np; k++) A[k] = 0.0f;
     for (uint32_t k = 0; k < np; k++) b[k] = 0.0f;
     pose ps;
@@ -653,7 +587,6 @@ core_err fit_footprint_normal_eq(fit_state *st, const float v[FIT_PARAMS_MAX], u
         profile_build(st, &st->ps_ds, v[FIT_H], v[FIT_W], v[FIT_S] + ds, true);
         profile_build(st, &st->ps_s0, v[FIT_H], v[FIT_W], v[FIT_S], true);
     }
-    const noise_diff df_noise = {&st->ps_dh, &st->ps_dw, &st->ps_ds, &st->ps_s0, dh, dw, ds};
     // d(local point)/d(parameter): translations -row k of D; rotations G l with G = (dD/da)^T D.
     float D[9], G[3][9];
     geom_rotation_xyz(v[FIT_RX], v[FIT_RY], v[FIT_RZ], D);
@@ -696,13 +629,11 @@ core_err fit_footprint_normal_eq(fit_state *st, const float v[FIT_PARAMS_MAX], u
         float gy = (ly - cy) / d, gz = (lz - cz) / d;
         float w1d = (2.0f * l[0] - half_len) / L2, w3d = (2.0f * l[0] + half_len) / L2;
         float ycd = w1d * v[FIT_C1Y] + w3d * v[FIT_C3Y], zcd = w1d * v[FIT_C1Z] + w3d * v[FIT_C3Z];
-        float J[FIT_PARAMS_MAX], Jq[FIT_PARAMS_MAX], dq = 0.0f;
-        if (st->stage_surface) (void)noise_across(st, &st->ps, ly, &dq);
+        float J[FIT_PARAMS_MAX];
         for (uint32_t k = 0; k < np; k++) {
             uint32_t p = idx[k];
             float dl[3];
             fit_local_deriv(p, D, G, l, dl);
-            Jq[k] = st->stage_surface ? noise_deriv(st, p, ly, dq, dl[1] - ycd * dl[0], w1, w3, &df_noise) : 0.0f;
             if (p <= FIT_RZ) {
                 J[k] = gy * (dl[1] - ycd * dl[0]) + gz * (dl[2] - zcd * dl[0]);
             } else if (p == FIT_H || p == FIT_W) {
@@ -726,8 +657,13 @@ core_err fit_footprint_normal_eq(fit_state *st, const float v[FIT_PARAMS_MAX], u
             }
         }
         for (uint32_t r = 0; r < np; r++) {
-            b[r] += wt * J[r] * d - 0.5f * Jq[r]; // half the gradient of d^2 less its noise part
+            b[r] += wt * J[r] * d;
             for (uint32_t c = r; c < np; c++) A[r * np + c] += wt * J[r] * J[c];
+        }
+        if (u) {
+            float ju0 = 0.0f, ju1 = 0.0f;
+            for (uint32_t r = 0; r < np; r++) ju0 += J[r] * u[r], ju1 += J[r] * u[np + r];
+            acc[0] += d * d * ju0 * ju0, acc[1] += d * d * ju1 * ju1, acc[2] += d * d, acc[3] += 1.0f;
         }
     }
     if (st->stage_surface) { // the objective's template side (fit_evaluate); not the final covariance's
@@ -739,6 +675,20 @@ core_err fit_footprint_normal_eq(fit_state *st, const float v[FIT_PARAMS_MAX], u
     for (uint32_t r = 0; r < np; r++)
         for (uint32_t c = 0; c < r; c++) A[r * np + c] = A[c * np + r];
     return CORE_OK;
+}
+
+core_err fit_footprint_normal_eq(fit_state *st, const float v[FIT_PARAMS_MAX], uint32_t np,
+                                 const uint8_t idx[FIT_PARAMS_MAX], float A[FIT_PARAMS_MAX * FIT_PARAMS_MAX],
+                                 float b[FIT_PARAMS_MAX]) {
+    st->evals++;
+    return normal_eq_pass(st, v, np, idx, A, b, 0, 0);
+}
+
+core_err fit_footprint_noise_rows(fit_state *st, const float v[FIT_PARAMS_MAX], uint32_t np,
+                                  const uint8_t idx[FIT_PARAMS_MAX], const float u[2 * FIT_PARAMS_MAX], float acc[4]) {
+    float A[FIT_PARAMS_MAX * FIT_PARAMS_MAX], b[FIT_PARAMS_MAX];
+    for (uint32_t k = 0; k < 4u; k++) acc[k] = 0.0f;
+    return normal_eq_pass(st, v, np, idx, A, b, u, acc);
 }
 
 uint32_t fit_profile_segment(const fit_profile *pf, float y) {
@@ -763,15 +713,6 @@ float fit_profile_height_at(const fit_profile *pf, float y) {
     return ey > 0.0f ? pf->z[k] + (y - pf->y[k]) / ey * pf->ez[k] : pf->z[k];
 }
 
-// The squared in-plane distance within which two consecutive list points are neighbours: the subset's
-// and the list's strides through the scan apart, FIT_NEIGHBOUR_GAP times.
-static float neighbour_gap2(const fit_state *st) {
-    const bins *b = st->scan;
-    float gap = FIT_NEIGHBOUR_GAP * st->spacing * (float)(b->n / (st->sub_n ? st->sub_n : 1u) + 1u) *
-                (float)(st->sub_n / (st->fp_n ? st->fp_n : 1u) > 1u ? 2u : 1u);
-    return gap * gap;
-}
-
 core_err fit_footprint_residual_stats(fit_state *st, const float v[FIT_PARAMS_MAX], fit_residual_stats *out) {
     out->n = 0, out->pairs = 0;
     out->ss = 0.0f, out->rho = 0.0f;
@@ -784,7 +725,10 @@ core_err fit_footprint_residual_stats(fit_state *st, const float v[FIT_PARAMS_MA
     const bins *b = st->scan;
     footprint_frame f;
     footprint_frame_of(v, &f);
-    const float cap = st->ls_cap, near2 = neighbour_gap2(st);
+    // Neighbours in the list's own sampling: the subset's and the list's strides through the scan apart.
+    float gap = FIT_NEIGHBOUR_GAP * st->spacing * (float)(b->n / (st->sub_n ? st->sub_n : 1u) + 1u) *
+                (float)(st->sub_n / (st->fp_n ? st->fp_n : 1u) > 1u ? 2u : 1u);
+    const float cap = st->ls_cap, near2 = gap * gap;
     float ss = 0.0f, s_pp = 0.0f, s_00 = 0.0f, s_11 = 0.0f, r_prev = 0.0f, l_prev[2] = {0.0f, 0.0f};
     uint32_t n = 0, pairs = 0, i_prev = UINT32_MAX;
     for (uint32_t j = 0; j < st->fp_n; j++) {
@@ -813,93 +757,6 @@ core_err fit_footprint_residual_stats(fit_state *st, const float v[FIT_PARAMS_MA
     }
     out->n = n, out->ss = ss, out->pairs = pairs;
     out->rho = s_00 > 0.0f && s_11 > 0.0f ? s_pp / fm_sqrtf(s_00 * s_11) : 0.0f;
-    return CORE_OK;
-}
-
-// The noise estimate's pairs needed (below it: zeros, no noise part) and the least fraction of
-// the largest eigenvalue the regression's pivots must keep (normals all alike leave S undetermined).
-#define FIT_LS_NOISE_PAIRS_MIN 32u
-#define FIT_LS_NOISE_PIVOT_MIN 1e-3f
-// The noise's largest sigma along the base over its sigma across it (a laser's oblique ray: about 1).
-#define FIT_LS_NOISE_ASPECT 2.0f
-
-// Solves the symmetric 3 x 3 system M x = r (row-major) by elimination; false when a pivot falls below
-// FIT_LS_NOISE_PIVOT_MIN of the largest diagonal (undetermined).
-static bool solve3(float M[9], float r[3], float x[3]) {
-    float dmax = fm_maxf(fm_maxf(M[0], M[4]), M[8]);
-    if (!(dmax > 0.0f)) return false;
-    for (uint32_t k = 0; k < 3u; k++) {
-        float piv = M[k * 3u + k];
-        if (!(piv > FIT_LS_NOISE_PIVOT_MIN * dmax)) return false;
-        for (uint32_t i = k + 1u; i < 3u; i++) {
-            float f = M[i * 3u + k] / piv;
-            for (uint32_t c = k; c < 3u; c++) M[i * 3u + c] -= f * M[k * 3u + c];
-            r[i] -= f * r[k];
-        }
-    }
-    for (uint32_t i = 3u; i-- > 0u;) {
-        float t = r[i];
-        for (uint32_t c = i + 1u; c < 3u; c++) t -= M[i * 3u + c] * x[c];
-        x[i] = t / M[i * 3u + i];
-    }
-    return true;
-}
-
-core_err fit_ls_noise_estimate(fit_state *st, const float v[FIT_PARAMS_MAX]) {
-    for (uint32_t k = 0; k < 3u; k++) st->ls_noise[k] = 0.0f;
-    pose ps;
-    if (!feasible(st, v, &ps)) return CORE_OK;
-    float hs, foot_lo, foot_hi, foot_y;
-    foot_band(st, v, &hs, &foot_lo, &foot_hi, &foot_y);
-    if (!footprint_covers(st, &ps, v)) footprint_gather(st, &ps, v);
-    profile_scale(st, v[FIT_H], v[FIT_W], v[FIT_S]);
-    const bins *b = st->scan;
-    footprint_frame f;
-    footprint_frame_of(v, &f);
-    const float cap = st->ls_cap, near2 = neighbour_gap2(st);
-    float M[9] = {0}, rhs[3] = {0}, r_prev = 0.0f, x_prev[3] = {0}, l_prev[2] = {0.0f, 0.0f};
-    bool have_prev = false;
-    uint32_t pairs = 0;
-    for (uint32_t j = 0; j < st->fp_n; j++) {
-        float l[3], ly = 0.0f, lz = 0.0f, ny, nz;
-        bool used = footprint_local(&f, &ps, b, st->fp_idx[j], l, &ly, &lz);
-        used = used && !(hs * lz > foot_lo && hs * lz < foot_hi && fm_absf(ly) < foot_y);
-        float d = used ? profile_nearest(&st->ps, ly, lz, cap, &ny, &nz) : cap;
-        if (!(d < cap) || !(d > 0.0f)) { // outside the least squares, an outlier, or no normal: breaks the chain
-            have_prev = false;
-            continue;
-        }
-        float r = lz >= fit_profile_height_at(&st->ps, ly) ? d : -d;
-        float gy = (ly - ny) / d, gz = (lz - nz) / d;
-        float x[3] = {gy * gy, gz * gz, 2.0f * gy * gz};
-        float dx = l[0] - l_prev[0], dy = l[1] - l_prev[1];
-        if (have_prev && dx * dx + dy * dy <= near2) {
-            // Half the squared difference: the pair's noise variance across the profile (each point's
-            // own, n^T S n at the pair's mean normal) plus its misfit's change, which is second order.
-            float e = r - r_prev, q = 0.5f * e * e, xm[3];
-            for (uint32_t k = 0; k < 3u; k++) xm[k] = 0.5f * (x[k] + x_prev[k]);
-            for (uint32_t rr = 0; rr < 3u; rr++) {
-                rhs[rr] += xm[rr] * q;
-                for (uint32_t c = 0; c < 3u; c++) M[rr * 3u + c] += xm[rr] * xm[c];
-            }
-            pairs++;
-        }
-        have_prev = true, r_prev = r, l_prev[0] = l[0], l_prev[1] = l[1];
-        for (uint32_t k = 0; k < 3u; k++) x_prev[k] = x[k];
-    }
-    float S[3];
-    if (pairs < FIT_LS_NOISE_PAIRS_MIN || !solve3(M, rhs, S)) return CORE_OK;
-    // Bounded by what is known of the noise: across the base at most the fit's own noise sigma (from
-    // the base's residuals, robust: a misfit that changes between neighbours, at a trapezoid's corners on
-    // a coarse grid or in a laser's occlusion gaps, read up to 100 times it), the rest within
-    // FIT_LS_NOISE_ASPECT^2 and FIT_LS_NOISE_ASPECT times that. Symmetric bounds, not a positive
-    // covariance: a height map's yy is 0, and an estimate of it comes out of either sign; clamping the
-    // negative ones would bias the noise part.
-    float zz = fm_clampf(S[1], 0.0f, st->noise_sigma * st->noise_sigma);
-    float yy_max = FIT_LS_NOISE_ASPECT * FIT_LS_NOISE_ASPECT * zz, yz_max = FIT_LS_NOISE_ASPECT * zz;
-    if (!fm_isfinite(S[0]) || !fm_isfinite(S[2])) return CORE_OK;
-    st->ls_noise[0] = fm_clampf(S[0], -yy_max, yy_max), st->ls_noise[1] = zz;
-    st->ls_noise[2] = fm_clampf(S[2], -yz_max, yz_max);
     return CORE_OK;
 }
 

@@ -12,6 +12,12 @@
 // a straight ridge) is dropped at its pivot: it is unidentifiable, so fixing it changes neither the
 // fit nor the other parameters' variance.
 //
+// The residuals' variance is not the same everywhere (a height map's vertical noise: a flank's
+// orthogonal residual carries cos^2 of its slope of it, the base's all of it), so V is the sandwich
+// (J^T J)^-1 (sum r_i^2 J_i J_i^T) (J^T J)^-1 (White's heteroscedasticity-consistent form, each point's
+// own squared residual standing for its variance), times N / (N - np); s^2 still gives the degrees of
+// freedom.
+//
 // Neighbouring points are not always independent (a laser stripe's points share one camera frame, a
 // smoothed height map its kernel): the lag-1 correlation rho of the signed residuals along the scan
 // order (fit_footprint_residual_stats) gives the effective count N_eff = N (1 - rho) / (1 + rho) of an
@@ -19,7 +25,7 @@
 // of 0, or too few pairs: N_eff = N. The coverage factor is Student's t at 95 % for those degrees of
 // freedom (GUM G.3); below one it is t(0.975; 1).
 #include "fit_cov.h"      // fit_uncertainty_of, fit_student_t95
-#include "fit_internal.h" // fit_footprint_normal_eq, fit_footprint_residual_stats, fit_shape_of, FIT_DERIV_MASK
+#include "fit_internal.h" // fit_footprint_normal_eq, fit_footprint_noise_rows, fit_footprint_residual_stats, fit_shape_of, FIT_DERIV_MASK
 #include "fmath.h"        // fm_absf, fm_maxf, fm_sqrtf
 #include "ridge.h"        // ridge_measure
 
@@ -86,6 +92,55 @@ static void invert_block(const float *M, uint32_t q, uint32_t o, uint32_t ns, co
     }
     for (uint32_t r = 0; r < ns; r++)
         for (uint32_t c = 0; c < ns; c++) V[r * ns + c] = (dead[r] || dead[c]) ? 0.0f : W[r][ns + c];
+}
+
+// Solves A x = e (q x q, row-major) by elimination with eliminate's dropping: a dropped parameter gets 0.
+static void solve_dropping(const float *A, const float *diag0, uint32_t q, const float *e, float *x) {
+    float M[FIT_PARAMS_MAX * FIT_PARAMS_MAX], r[FIT_PARAMS_MAX];
+    bool dead[FIT_PARAMS_MAX];
+    for (uint32_t k = 0; k < q * q; k++) M[k] = A[k];
+    for (uint32_t k = 0; k < q; k++) r[k] = e[k];
+    for (uint32_t k = 0; k < q; k++) {
+        float piv = M[k * q + k];
+        dead[k] = !(diag0[k] > 0.0f) || !(piv > COV_PIVOT_MIN * diag0[k]);
+        if (dead[k]) continue;
+        for (uint32_t rr = k + 1u; rr < q; rr++) {
+            float f = M[rr * q + k] / piv;
+            for (uint32_t c = k + 1u; c < q; c++) M[rr * q + c] -= f * M[k * q + c];
+            r[rr] -= f * r[k];
+        }
+    }
+    for (uint32_t i = q; i-- > 0u;) {
+        x[i] = 0.0f;
+        if (dead[i]) continue;
+        float t = r[i];
+        for (uint32_t c = i + 1u; c < q; c++) t -= M[i * q + c] * x[c];
+        x[i] = t / M[i * q + i];
+    }
+}
+
+// The variances of the measured h and w (*vh, *vw) when the residuals' variance is not the same on
+// every point: the sandwich (J^T J)^-1 (sum r_i^2 J_i J_i^T) (J^T J)^-1 (heteroscedasticity-consistent,
+// White's), times N / (N - np) for the parameters' degrees of freedom. WHY: a height map's noise is
+// vertical, so a flank's orthogonal residuals carry cos^2 of its slope of it, the base's all of it; one
+// variance for all (the base's: most points) overstated the flank-borne w's sigma (probe scatter /
+// sigma 0.80; now 0.98). *ok false (vh, vw untouched) when there are too few residuals.
+static core_err residual_sandwich(fit_state *st, const float v[FIT_PARAMS_MAX], const float *A0, const float *diag0,
+                                  uint32_t np, const uint8_t idx[FIT_PARAMS_MAX], uint32_t ns, const float gh[3],
+                                  const float gw[3], float *vh, float *vw, bool *ok) {
+    float e[FIT_PARAMS_MAX], u[2 * FIT_PARAMS_MAX], acc[4];
+    *ok = false;
+    for (uint32_t m = 0; m < 2u; m++) {
+        for (uint32_t k = 0; k < np; k++) e[k] = 0.0f;
+        for (uint32_t k = 0; k < ns; k++) e[np - ns + k] = m ? gw[k] : gh[k];
+        solve_dropping(A0, diag0, np, e, u + m * np);
+    }
+    core_err err = fit_footprint_noise_rows(st, v, np, idx, u, acc);
+    if (err != CORE_OK) return err;
+    if (!(acc[2] > 0.0f) || !(acc[3] > (float)np)) return CORE_OK;
+    float dof = acc[3] / (acc[3] - (float)np);
+    *vh = dof * acc[0], *vw = dof * acc[1], *ok = true;
+    return CORE_OK;
 }
 
 // Gradient of the measured (h, w) with respect to the profile parameters par[0..ns-1] (H, W, S) at v.
@@ -162,8 +217,9 @@ core_err fit_uncertainty_of(fit_state *st, const float v[FIT_PARAMS_MAX], float 
     if (rs.n <= np || !(rs.ss > 0.0f)) return CORE_OK;
     float dof = ratio * ((float)rs.n - (float)np);
     float s2 = rs.ss / ((float)rs.n - (float)np); // the residual variance; correlation enters through V below
-    float diag0[FIT_PARAMS_MAX];
+    float diag0[FIT_PARAMS_MAX], A0[FIT_PARAMS_MAX * FIT_PARAMS_MAX];
     for (uint32_t k = 0; k < np; k++) diag0[k] = A[k * np + k];
+    for (uint32_t k = 0; k < np * np; k++) A0[k] = A[k];
     eliminate(A, diag0, np, np - ns);
     float V[9], gh[3], gw[3];
     invert_block(A, np, np - ns, ns, diag0, V);
@@ -171,10 +227,17 @@ core_err fit_uncertainty_of(fit_state *st, const float v[FIT_PARAMS_MAX], float 
     float vh = 0.0f, vw = 0.0f;
     for (uint32_t r = 0; r < ns; r++)
         for (uint32_t c = 0; c < ns; c++) vh += gh[r] * V[r * ns + c] * gh[c], vw += gw[r] * V[r * ns + c] * gw[c];
+    float sh = vh, sw = vw;
+    bool sandwich;
+    st->stage_sub = st->sub_n;
+    e = residual_sandwich(st, v, A0, diag0, np, idx, ns, gh, gw, &sh, &sw, &sandwich);
+    st->stage_sub = sub;
+    if (e != CORE_OK) return e;
     // Each of h and w on its own: a locked h leaves w's uncertainty defined (and the other way round).
     float scale = s2 / ratio, k = fit_student_t95(dof);
     out->dof = dof, out->k = k, out->n_eff_ratio = ratio;
     out->determined = vh > 0.0f;
+    if (sandwich) vh = sh, vw = sw, scale = 1.0f / ratio; // the sandwich carries the residuals' own variance
     if (vh > 0.0f) out->h_sigma = fm_sqrtf(scale * vh), out->h_U95 = k * out->h_sigma;
     if (vw > 0.0f) out->w_sigma = fm_sqrtf(scale * vw), out->w_U95 = k * out->w_sigma;
     return CORE_OK;

@@ -40,6 +40,13 @@ core_err fit_footprint_ms(fit_state *st, const float v[FIT_PARAMS_MAX], uint32_t
 core_err fit_footprint_normal_eq(fit_state *st, const float v[FIT_PARAMS_MAX], uint32_t np,
                                  const uint8_t idx[FIT_PARAMS_MAX], float A[FIT_PARAMS_MAX * FIT_PARAMS_MAX],
                                  float b[FIT_PARAMS_MAX]);
+// The pass of fit_footprint_normal_eq (stride as the caller sets it) with each row's own residual: for
+// the two np-vectors u[0..np-1], u[np..2np-1], acc[k] = sum over its points of r^2 (J u_k)^2 (k = 0,
+// 1), acc[2] = sum r^2, acc[3] the points.
+// Not counted as an evaluation (the final measures' part, as the residual statistics below). Zeros
+// when v is infeasible. Returns CORE_OK.
+core_err fit_footprint_noise_rows(fit_state *st, const float v[FIT_PARAMS_MAX], uint32_t np,
+                                  const uint8_t idx[FIT_PARAMS_MAX], const float u[2 * FIT_PARAMS_MAX], float acc[4]);
 // The residuals of the footprint's least squares at v, over the points fit_footprint_normal_eq uses
 // (whole list, stride 1; capped points left out): their count, sum of squares, and the lag-1
 // correlation of the signed residuals (+ above the profile) between consecutive list points (the scan's
@@ -49,13 +56,6 @@ core_err fit_footprint_normal_eq(fit_state *st, const float v[FIT_PARAMS_MAX], u
 // plane (pairs: how many).
 // Not counted as an evaluation. Zeros when v is infeasible. Returns CORE_OK.
 #define FIT_NEIGHBOUR_GAP 1.5f
-// Estimates st->ls_noise, the scan noise's covariance S in the profile plane of T(v), from half the
-// squared differences of neighbouring points' signed orthogonal residuals (pairs as
-// fit_footprint_residual_stats's, over the whole least squares, not the base alone: a smooth misfit of
-// the profile cancels in the differences, noise does not), regressed on each pair's normal n as
-// n^T S n. Zeros (no noise part taken off) when the pairs do not determine it (too few, normals all
-// alike). Not counted as an evaluation. Returns CORE_OK.
-core_err fit_ls_noise_estimate(fit_state *st, const float v[FIT_PARAMS_MAX]);
 typedef struct fit_residual_stats {
     uint32_t n, pairs;
     float ss, rho;

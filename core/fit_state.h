@@ -213,9 +213,6 @@ typedef struct fit_state {
     // (fit_cost.c), so the point set stays fixed while the stage moves the template.
     pose ls_pose;
     float ls_v[FIT_PARAMS_MAX];
-    // The scan noise's covariance across the template (yy, zz, yz in its profile plane, mm^2; zeros: not
-    // estimated), the noise part the least squares takes off (fit_cost.c, fit_ls_noise_estimate).
-    float ls_noise[3];
     fit_minimiser mn;
     pose ref;                    // reference pose of the current stage (moves are relative to it)
     float h_sign, h_min_abs;

@@ -57,6 +57,21 @@ static double calib_mad(double *e, int n) {
     return 1.4826 * (n % 2 ? e[n / 2] : 0.5 * (e[n / 2 - 1] + e[n / 2]));
 }
 
+// Scan i of the set made and fitted automatically: its errors in *e, the fit in *r. Returns 0, -1 when
+// the scan could not be made, -2 when the fit did not end CORE_OK.
+static int calib_fit_error(synth_scanner scanner, double noise, double grid, int i, fh_err *e, fit_result *r) {
+    synth_spec s;
+    calib_scene(scanner, noise, grid, i, &s);
+    synth_truth t;
+    if (fh_load(&s, &t)) return -1;
+    fit_config c;
+    fh_config(&c, FIT_STRATEGY_AUTO);
+    if (scanner == SYNTH_SCANNER_CMM) c.probe = (ridge_probe)s.output, c.tip_r = (float)s.tip_r;
+    if (fh_run(&c, r, 256) != CORE_OK) return -2;
+    *e = fh_compare(r, &t);
+    return 0;
+}
+
 // Fits n (<= CALIB_N_MAX) seeded scans; returns 0, or -1 when a scan could not be made.
 static int calib_run(synth_scanner scanner, double noise, double grid, int n, calib_stats *o) {
     double sh = 0, sw = 0, sh2 = 0, sw2 = 0, vh = 0, vw = 0, ms = 0;
@@ -64,19 +79,14 @@ static int calib_run(synth_scanner scanner, double noise, double grid, int n, ca
     static double eh[CALIB_N_MAX], ew[CALIB_N_MAX];
     if (n > CALIB_N_MAX) return -1;
     for (int i = 0; i < n; i++) {
-        synth_spec s;
-        calib_scene(scanner, noise, grid, i, &s);
-        synth_truth t;
-        if (fh_load(&s, &t)) return -1;
-        fit_config c;
-        fh_config(&c, FIT_STRATEGY_AUTO);
-        if (scanner == SYNTH_SCANNER_CMM) c.probe = (ridge_probe)s.output, c.tip_r = (float)s.tip_r;
+        fh_err e;
         fit_result r;
-        if (fh_run(&c, &r, 256) != CORE_OK) {
+        int rc = calib_fit_error(scanner, noise, grid, i, &e, &r);
+        if (rc == -1) return -1;
+        if (rc) {
             failed++;
             continue;
         }
-        fh_err e = fh_compare(&r, &t);
         eh[m] = e.dh, ew[m] = e.dw;
         sh += e.dh, sw += e.dw, sh2 += e.dh * e.dh, sw2 += e.dw * e.dw;
         vh += (double)r.h_sigma * r.h_sigma, vw += (double)r.w_sigma * r.w_sigma;
@@ -108,26 +118,14 @@ typedef struct calib_noise_part {
     double dh_se, dw_se; // its standard error, mm
 } calib_noise_part;
 
-static int calib_fit_error(synth_scanner scanner, double noise, double grid, int i, fh_err *e) {
-    synth_spec s;
-    calib_scene(scanner, noise, grid, i, &s);
-    synth_truth t;
-    if (fh_load(&s, &t)) return -1;
-    fit_config c;
-    fh_config(&c, FIT_STRATEGY_AUTO);
-    if (scanner == SYNTH_SCANNER_CMM) c.probe = (ridge_probe)s.output, c.tip_r = (float)s.tip_r;
-    fit_result r;
-    if (fh_run(&c, &r, 256) != CORE_OK) return -1;
-    *e = fh_compare(&r, &t);
-    return 0;
-}
-
 static int calib_noise_run(synth_scanner scanner, double noise, double grid, int n, calib_noise_part *o) {
     double sh = 0, sw = 0, sh2 = 0, sw2 = 0;
     if (n < 2 || n > CALIB_N_MAX) return -1;
     for (int i = 0; i < n; i++) {
         fh_err clean, noisy;
-        if (calib_fit_error(scanner, 0.0, grid, i, &clean) || calib_fit_error(scanner, noise, grid, i, &noisy)) return -1;
+        static fit_result r;
+        if (calib_fit_error(scanner, 0.0, grid, i, &clean, &r) || calib_fit_error(scanner, noise, grid, i, &noisy, &r))
+            return -1;
         double dh = noisy.dh - clean.dh, dw = noisy.dw - clean.dw;
         sh += dh, sw += dw, sh2 += dh * dh, sw2 += dw * dw;
     }
