@@ -568,10 +568,11 @@ static void bend_gauge_rows(const float v[FIT_PARAMS_MAX], uint32_t np, const ui
 #define FIT_LM_DS 0.01f
 #define FIT_LM_DANGLE 1e-3f
 
-core_err fit_footprint_normal_eq(fit_state *st, const float v[FIT_PARAMS_MAX], uint32_t np,
-                                 const uint8_t idx[FIT_PARAMS_MAX], float A[FIT_PARAMS_MAX * FIT_PARAMS_MAX],
-                                 float b[FIT_PARAMS_MAX]) {
-    st->evals++;
+// fit_footprint_normal_eq's pass; with u (2 x np, row-major), also each point's squared residual d^2
+// times (J u_k)^2 into acc[k], d^2 into acc[2] and the count into acc[3].
+static core_err normal_eq_pass(fit_state *st, const float v[FIT_PARAMS_MAX], uint32_t np,
+                               const uint8_t idx[FIT_PARAMS_MAX], float A[FIT_PARAMS_MAX * FIT_PARAMS_MAX],
+                               float b[FIT_PARAMS_MAX], const float *u, float acc[4]) {
     for (uint32_t k = 0; k < np * np; k++) A[k] = 0.0f;
     for (uint32_t k = 0; k < np; k++) b[k] = 0.0f;
     pose ps;
@@ -666,6 +667,11 @@ core_err fit_footprint_normal_eq(fit_state *st, const float v[FIT_PARAMS_MAX], u
             b[r] += wt * J[r] * d;
             for (uint32_t c = r; c < np; c++) A[r * np + c] += wt * J[r] * J[c];
         }
+        if (u) {
+            float ju0 = 0.0f, ju1 = 0.0f;
+            for (uint32_t r = 0; r < np; r++) ju0 += J[r] * u[r], ju1 += J[r] * u[np + r];
+            acc[0] += d * d * ju0 * ju0, acc[1] += d * d * ju1 * ju1, acc[2] += d * d, acc[3] += 1.0f;
+        }
     }
     if (st->stage_surface) { // the objective's template side (fit_evaluate); not the final covariance's
         fit_cover_diff df = {need_h ? &st->ps_dh : 0, need_w ? &st->ps_dw : 0, need_s ? &st->ps_ds : 0,
@@ -676,6 +682,20 @@ core_err fit_footprint_normal_eq(fit_state *st, const float v[FIT_PARAMS_MAX], u
     for (uint32_t r = 0; r < np; r++)
         for (uint32_t c = 0; c < r; c++) A[r * np + c] = A[c * np + r];
     return CORE_OK;
+}
+
+core_err fit_footprint_normal_eq(fit_state *st, const float v[FIT_PARAMS_MAX], uint32_t np,
+                                 const uint8_t idx[FIT_PARAMS_MAX], float A[FIT_PARAMS_MAX * FIT_PARAMS_MAX],
+                                 float b[FIT_PARAMS_MAX]) {
+    st->evals++;
+    return normal_eq_pass(st, v, np, idx, A, b, 0, 0);
+}
+
+core_err fit_footprint_noise_rows(fit_state *st, const float v[FIT_PARAMS_MAX], uint32_t np,
+                                  const uint8_t idx[FIT_PARAMS_MAX], const float u[2 * FIT_PARAMS_MAX], float acc[4]) {
+    float A[FIT_PARAMS_MAX * FIT_PARAMS_MAX], b[FIT_PARAMS_MAX];
+    for (uint32_t k = 0; k < 4u; k++) acc[k] = 0.0f;
+    return normal_eq_pass(st, v, np, idx, A, b, u, acc);
 }
 
 uint32_t fit_profile_segment(const fit_profile *pf, float y) {
