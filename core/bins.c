@@ -111,15 +111,19 @@ static float bins_cell_from_density(const float e[3], uint32_t n, uint32_t *flat
 }
 
 // A few stray points (a missing return written as (0, 0, 0), a reflection 200 mm away) must not set
-// the cells: sized for the box they stretch, the cells of the real surface each hold tens or hundreds
-// of points and every query scans them all. The bulk's extent along an axis leaves out
-// 1 / BINS_TAIL_DIV of the points at each end (counted in a histogram of at most BINS_HIST_MAX bins
-// over the box, in the cursor scratch); the density rule uses it when it is under half the box's
-// (otherwise the box's own extents, as before), and the grid still spans the whole box.
+// the cells: sized for the box they stretch (and grown until that box fits in cells_max), the cells of
+// the real surface each hold tens or hundreds of points and every query scans them all. The bulk along
+// an axis leaves out 1 / BINS_TAIL_DIV of the points at each end (counted in a histogram of at most
+// BINS_HIST_MAX bins over the box, in the cursor scratch). When it spans under half the box along some
+// axis, the grid covers the bulk's box only, sized by the density rule for it, and the points beyond it
+// go to the outermost cells, which reach out to infinity (bins_gap); otherwise the grid is the box.
 #define BINS_TAIL_DIV 100u
 #define BINS_HIST_MAX 1024u
-static float bins_bulk_extent(const float *v, uint32_t n, float lo, float e, uint32_t *hist, uint32_t hn) {
-    if (!(e > 0.0f) || hn < 4u) return e;
+static void bins_bulk_range(const float *v, uint32_t n, float lo, float e, uint32_t *hist, uint32_t hn,
+                            float *bulk_lo, float *bulk_e) {
+    *bulk_lo = lo;
+    *bulk_e = e;
+    if (!(e > 0.0f) || hn < 4u) return;
     const float scale = (float)hn / e;
     for (uint32_t k = 0u; k < hn; k++) hist[k] = 0u;
     for (uint32_t i = 0u; i < n; i++) hist[bins_axis_index((v[i] - lo) * scale, hn)]++;
@@ -129,22 +133,23 @@ static float bins_bulk_extent(const float *v, uint32_t n, float lo, float e, uin
     uint32_t z = hn - 1u;
     c = hist[z];
     while (c <= tail && z > a) c += hist[--z]; // at most hn steps
-    return (float)(z - a + 1u) * (e / (float)hn);
+    *bulk_lo = lo + (float)a * (e / (float)hn);
+    *bulk_e = (float)(z - a + 1u) * (e / (float)hn);
 }
 
-// The extents the density rule takes into out: the bulk's when it spans under half the box along
-// some axis (a few strays stretch the box), else the box's own e.
-static void bins_rule_extents(const float *x, const float *y, const float *z, uint32_t n, const float lo[3],
-                              const float e[3], uint32_t *hist, uint32_t cells_max, float out[3]) {
+// The box the grid covers, into glo and ge: the bulk's when it spans under half the box along some
+// axis (a few strays stretch the box), else the box itself (lo, e).
+static void bins_grid_box(const float *x, const float *y, const float *z, uint32_t n, const float lo[3],
+                          const float e[3], uint32_t *hist, uint32_t cells_max, float glo[3], float ge[3]) {
     const float *const v[3] = {x, y, z};
     const uint32_t hn = cells_max < BINS_HIST_MAX ? cells_max : BINS_HIST_MAX;
     bool strays = false;
     for (uint32_t k = 0u; k < 3u; k++) {
-        out[k] = bins_bulk_extent(v[k], n, lo[k], e[k], hist, hn);
-        strays |= out[k] < 0.5f * e[k];
+        bins_bulk_range(v[k], n, lo[k], e[k], hist, hn, &glo[k], &ge[k]);
+        strays |= ge[k] < 0.5f * e[k];
     }
     if (!strays)
-        for (uint32_t k = 0u; k < 3u; k++) out[k] = e[k];
+        for (uint32_t k = 0u; k < 3u; k++) glo[k] = lo[k], ge[k] = e[k];
 }
 
 core_err bins_build(bins *b, float *x, float *y, float *z, uint32_t n,
@@ -171,9 +176,13 @@ core_err bins_build(bins *b, float *x, float *y, float *z, uint32_t n,
     }
     float emax = fm_maxf(e[0], fm_maxf(e[1], e[2]));
     uint32_t flat = 3u;
-    float rule[3];
-    if (cell_size == 0.0f) bins_rule_extents(x, y, z, n, lo, e, cursor, cells_max, rule);
-    float cell = cell_size > 0.0f ? cell_size : bins_cell_from_density(rule, n, &flat);
+    // From here on lo and e are the grid's box: the bulk's when strays stretch the bounding box.
+    if (cell_size == 0.0f) {
+        float glo[3], ge[3];
+        bins_grid_box(x, y, z, n, lo, e, cursor, cells_max, glo, ge);
+        for (uint32_t k = 0u; k < 3u; k++) lo[k] = glo[k], e[k] = ge[k];
+    }
+    float cell = cell_size > 0.0f ? cell_size : bins_cell_from_density(e, n, &flat);
     // A cell far below the coordinates' resolution would make indices meaningless.
     cell = fm_maxf(cell, fm_maxf(emax, mag) * 1.0e-6f);
     if (!(cell > 1.0e-30f)) cell = 1.0f;
@@ -242,9 +251,11 @@ core_err bins_build(bins *b, float *x, float *y, float *z, uint32_t n,
     return CORE_OK;
 }
 
-// Distance from coordinate q to the slab [a, a + w] widened by s on both sides (0 inside).
-static inline float bins_gap(float q, float a, float w, float s) {
-    float below = (a - s) - q, above = q - (a + w + s);
+// Distance from coordinate q to cell i of n along an axis, the slab [a, a + w] widened by s on both
+// sides (0 inside). The first and last cells reach out to infinity: they hold the points beyond the
+// grid's box (strays; bins_grid_box).
+static inline float bins_gap(float q, float a, float w, float s, uint32_t i, uint32_t n) {
+    float below = i > 0u ? (a - s) - q : 0.0f, above = i + 1u < n ? q - (a + w + s) : 0.0f;
     return below > 0.0f ? below : (above > 0.0f ? above : 0.0f);
 }
 
@@ -352,11 +363,11 @@ static void bins_sweep_ball(const bins *b, bins_q *s, uint32_t done) {
     const uint32_t z0 = bins_axis_index(s->gz - rz, b->nz), z1 = bins_axis_index(s->gz + rz, b->nz);
     const uint32_t *cs = b->cell_start;
     for (uint32_t iz = z0; iz <= z1; iz++) {
-        const float gzb = bins_gap(s->qz, b->lo[2] + (float)iz * b->cell[2], b->cell[2], s->qs);
+        const float gzb = bins_gap(s->qz, b->lo[2] + (float)iz * b->cell[2], b->cell[2], s->qs, iz, b->nz);
         const float dz2 = gzb * gzb;
         if (dz2 >= s->best2) continue;
         for (uint32_t iy = y0; iy <= y1; iy++) {
-            const float gyb = bins_gap(s->qy, b->lo[1] + (float)iy * b->cell[1], b->cell[1], s->qs);
+            const float gyb = bins_gap(s->qy, b->lo[1] + (float)iy * b->cell[1], b->cell[1], s->qs, iy, b->ny);
             if (dz2 + gyb * gyb >= s->best2) continue;
             const uint32_t row = (iz * b->ny + iy) * b->nx;
             uint32_t a = row + x0, e = row + x1;
@@ -412,7 +423,7 @@ static void bins_shells(const bins *b, bins_q *s, int32_t r_first) {
         const bool x_ends = (cx - r >= x0) || (cx + r <= x1);
         for (int32_t kz = 0; kz <= z1 - z0; kz++) {
             const int32_t iz = bins_order(cz, z0, z1, kz);
-            const float gzb = bins_gap(qz, lz + (float)iz * cwz, cwz, qs);
+            const float gzb = bins_gap(qz, lz + (float)iz * cwz, cwz, qs, (uint32_t)iz, b->nz);
             const float dz2 = gzb * gzb;
             if (dz2 >= best2) continue;
             const bool zface = iz == cz - r || iz == cz + r;
@@ -425,7 +436,7 @@ static void bins_shells(const bins *b, bins_q *s, int32_t r_first) {
                     iy = ky == 0 ? cy - r : cy + r;
                     if (iy < y0 || iy > y1) continue;
                 }
-                const float gyb = bins_gap(qy, ly + (float)iy * cwy, cwy, qs);
+                const float gyb = bins_gap(qy, ly + (float)iy * cwy, cwy, qs, (uint32_t)iy, b->ny);
                 const float dyz2 = dz2 + gyb * gyb;
                 if (dyz2 >= best2) continue;
                 const uint32_t row = ((uint32_t)iz * (uint32_t)ny + (uint32_t)iy) * (uint32_t)nx;
@@ -435,14 +446,14 @@ static void bins_shells(const bins *b, bins_q *s, int32_t r_first) {
                     continue;
                 }
                 if (cx - r >= x0) {
-                    const float gxb = bins_gap(qx, lx + (float)(cx - r) * cwx, cwx, qs);
+                    const float gxb = bins_gap(qx, lx + (float)(cx - r) * cwx, cwx, qs, (uint32_t)(cx - r), b->nx);
                     if (dyz2 + gxb * gxb < best2) {
                         const uint32_t c = row + (uint32_t)(cx - r);
                         bins_scan(b, cs[c], cs[c + 1u], qx, qy, qz, &best2, &bi);
                     }
                 }
                 if (cx + r <= x1) {
-                    const float gxb = bins_gap(qx, lx + (float)(cx + r) * cwx, cwx, qs);
+                    const float gxb = bins_gap(qx, lx + (float)(cx + r) * cwx, cwx, qs, (uint32_t)(cx + r), b->nx);
                     if (dyz2 + gxb * gxb < best2) {
                         const uint32_t c = row + (uint32_t)(cx + r);
                         bins_scan(b, cs[c], cs[c + 1u], qx, qy, qz, &best2, &bi);

@@ -149,10 +149,11 @@ static int check_permutation(uint32_t n) {
         for (uint32_t i = B.cell_start[c]; i < B.cell_start[c + 1]; i++) {
             double s = B.slack;
             double x0 = B.lo[0] + (double)ix * B.cell[0], y0 = B.lo[1] + (double)iy * B.cell[1], z0 = B.lo[2] + (double)iz * B.cell[2];
-            // The last cell along an axis also holds points clamped into it.
-            if (B.x[i] < x0 - s || (ix + 1 < B.nx && B.x[i] > x0 + B.cell[0] + s)) bad++;
-            if (B.y[i] < y0 - s || (iy + 1 < B.ny && B.y[i] > y0 + B.cell[1] + s)) bad++;
-            if (B.z[i] < z0 - s || (iz + 1 < B.nz && B.z[i] > z0 + B.cell[2] + s)) bad++;
+            // The first and last cells along an axis also hold the points beyond the grid's box
+            // (strays outside the bulk), clamped into them.
+            if ((ix > 0 && B.x[i] < x0 - s) || (ix + 1 < B.nx && B.x[i] > x0 + B.cell[0] + s)) bad++;
+            if ((iy > 0 && B.y[i] < y0 - s) || (iy + 1 < B.ny && B.y[i] > y0 + B.cell[1] + s)) bad++;
+            if ((iz > 0 && B.z[i] < z0 - s) || (iz + 1 < B.nz && B.z[i] > z0 + B.cell[2] + s)) bad++;
         }
     }
     return bad;
@@ -480,7 +481,50 @@ static void grid_with_strays(void) {
     CHECK(check_queries_around(n, 2000, near_lo, near_hi) == 0);
 }
 
-#define CASES(X) X(grid_with_strays) X(random_volume) X(clustered_volume) X(grid_with_duplicates) X(points_on_cell_borders) \
+// Strays so far out (2 m below and 3 m aside of a 50 mm patch) that cells sized for their box would
+// need ~10^6 columns: the grid covers the patch's box, cells sized for its density (not grown to fit
+// cells_max), the strays clamped into the outermost cells, which reach out to infinity; queries near
+// the patch, near the strays and in between stay exact.
+static void far_strays_outside_grid(void) {
+    uint32_t n = 0;
+    for (int i = 0; i <= 100; i++)
+        for (int j = 0; j <= 60; j++) {
+            px[n] = 0.5f * (float)i, py[n] = 0.5f * (float)j, pz[n] = 0.3f * (float)cos(0.2 * j);
+            n++;
+        }
+    const float strays[4][3] = {{0.0f, 0.0f, -2000.0f}, {3000.0f, 10.0f, 5.0f}, {-1500.0f, -900.0f, 40.0f},
+                                {25.0f, 15.0f, 0.0f}};
+    for (int s = 0; s < 4; s++) px[n] = strays[s][0], py[n] = strays[s][1], pz[n] = strays[s][2], n++;
+    CHECK(build(n, 0.0f) == CORE_OK);
+    CHECK(check_permutation(n) == 0);
+    printf("  %u points + 4 far strays: %u x %u x %u cells of %.3f mm, at most %u points in one\n", n - 4u, B.nx,
+           B.ny, B.nz, (double)B.cell[0], cell_points_max());
+    CHECK(B.cell[0] < 1.5f); // sized for the patch (0.5 mm spacing), not for a 4.5 m box
+    CHECK(cell_points_max() <= 4u * (uint32_t)BINS_POINTS_PER_CELL);
+    double near_lo[3] = {-2, -2, -2}, near_hi[3] = {52, 32, 2};
+    CHECK(check_queries_around(n, 2000, near_lo, near_hi) == 0);
+    double lo[3] = {-1600, -1000, -2100}, hi[3] = {3100, 100, 100};
+    CHECK(check_queries_around(n, 2000, lo, hi) == 0);
+}
+
+// A volume cloud (a 20 mm cube of random points) with strays 1 m off along each axis: the general
+// search (not the flat block path) prunes by cell boxes whose outermost cells are unbounded.
+static void volume_with_strays(void) {
+    rng_seed(5);
+    uint32_t n = 0;
+    for (; n < 6000u; n++) px[n] = rng_range(0, 20), py[n] = rng_range(0, 20), pz[n] = rng_range(0, 20);
+    const float strays[6][3] = {{1000, 10, 10}, {-1000, 10, 10}, {10, 1000, 10}, {10, -1000, 10}, {10, 10, 1000}, {10, 10, -1000}};
+    for (int s = 0; s < 6; s++) px[n] = strays[s][0], py[n] = strays[s][1], pz[n] = strays[s][2], n++;
+    CHECK(build(n, 0.0f) == CORE_OK);
+    CHECK(check_permutation(n) == 0);
+    CHECK(B.nz > 1 && B.cell[0] < 3.0f);
+    double near_lo[3] = {-3, -3, -3}, near_hi[3] = {23, 23, 23};
+    CHECK(check_queries_around(n, 2000, near_lo, near_hi) == 0);
+    double lo[3] = {-1100, -1100, -1100}, hi[3] = {1100, 1100, 1100};
+    CHECK(check_queries_around(n, 2000, lo, hi) == 0);
+}
+
+#define CASES(X) X(grid_with_strays) X(far_strays_outside_grid) X(volume_with_strays) X(random_volume) X(clustered_volume) X(grid_with_duplicates) X(points_on_cell_borders) \
     X(single_point) X(all_coincident) X(line_and_plane) X(thin_grid_2p5d) X(queries_one_metre_away)   \
     X(few_cells_allowed) X(flat_block_path) X(many_equals_single)
 #define SAFE_VARIANT(c) static void c##_safe(void) { with_safe = 1; c(); with_safe = 0; }
