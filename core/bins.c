@@ -354,8 +354,10 @@ static inline void bins_scan_cell(const bins *b, bins_q *s, uint32_t c) {
 }
 
 // Once some point is known, every closer point lies in the ball of radius sqrt(best2) and so in the
-// cells its bounding box meets: visit those (rows of contiguous cells), skipping the cell `done`.
-static void bins_sweep_ball(const bins *b, bins_q *s, uint32_t done) {
+// cells its bounding box meets: visit those (rows of contiguous cells), skipping the cells already
+// scanned: columns [sx0, sx1] of rows [sy0, sy1] in layer sz (the own cell, or a flat grid's 2 x 2 block).
+static void bins_sweep_ball(const bins *b, bins_q *s, uint32_t sx0, uint32_t sx1, uint32_t sy0, uint32_t sy1,
+                            uint32_t sz) {
     const float rad = fm_sqrtf(s->best2) + s->qs;
     const float rx = rad * b->inv_cell[0], ry = rad * b->inv_cell[1], rz = rad * b->inv_cell[2];
     const uint32_t x0 = bins_axis_index(s->gx - rx, b->nx), x1 = bins_axis_index(s->gx + rx, b->nx);
@@ -371,10 +373,11 @@ static void bins_sweep_ball(const bins *b, bins_q *s, uint32_t done) {
             if (dz2 + gyb * gyb >= s->best2) continue;
             const uint32_t row = (iz * b->ny + iy) * b->nx;
             uint32_t a = row + x0, e = row + x1;
-            if (done >= a && done <= e) { // split the run around the cell already scanned
-                if (done > a) bins_scan(b, cs[a], cs[done], s->qx, s->qy, s->qz, &s->best2, &s->bi);
-                a = done + 1u;
-                if (a > e) continue;
+            if (iz == sz && iy >= sy0 && iy <= sy1 && sx0 <= x1 && sx1 >= x0) {
+                // split the run around the cells already scanned
+                if (sx0 > x0) bins_scan(b, cs[a], cs[row + sx0], s->qx, s->qy, s->qz, &s->best2, &s->bi);
+                if (sx1 >= x1) continue;
+                a = row + sx1 + 1u;
             }
             bins_scan(b, cs[a], cs[e + 1u], s->qx, s->qy, s->qz, &s->best2, &s->bi);
         }
@@ -482,18 +485,25 @@ static void bins_shells(const bins *b, bins_q *s, int32_t r_first) {
 // |v| in two instructions (max(v, -v)); NaN never reaches it.
 static inline float bins_abs(float v) { return fm_maxf(v, -v); }
 
-// The general search, from the best point so far in s (if any): the query's own cell, then (its best
+// The general search, from the best point so far in s (if any): the query's own cell (unless the
+// flat grid's block path has scanned its 2 x 2 columns from (fx, fy) already: fx >= 0), then (its best
 // point not safe) the cells meeting the ball of the best distance, or Chebyshev shells when nothing
 // is known yet.
-BINS_OUT_OF_LINE static void bins_search(const bins *b, bins_q *s) {
+BINS_OUT_OF_LINE static void bins_search(const bins *b, bins_q *s, int32_t fx, int32_t fy) {
     s->cx = (int32_t)bins_axis_index(s->gx, b->nx);
     s->cy = (int32_t)bins_axis_index(s->gy, b->ny);
     s->cz = (int32_t)bins_axis_index(s->gz, b->nz);
-    // The query's own cell first: usually it holds the nearest point or one close to it.
-    const uint32_t own = ((uint32_t)s->cz * b->ny + (uint32_t)s->cy) * b->nx + (uint32_t)s->cx;
-    bins_scan_cell(b, s, own);
+    uint32_t sx0 = (uint32_t)s->cx, sx1 = sx0, sy0 = (uint32_t)s->cy, sy1 = sy0;
+    if (fx >= 0) {
+        sx0 = (uint32_t)fx, sx1 = sx0 + 1u, sy0 = (uint32_t)fy, sy1 = sy0 + 1u; // holds the own cell
+    } else {
+        // The query's own cell first: usually it holds the nearest point or one close to it.
+        const uint32_t own = ((uint32_t)s->cz * b->ny + (uint32_t)s->cy) * b->nx + (uint32_t)s->cx;
+        bins_scan_cell(b, s, own);
+    }
     if (s->best2 < BINS_INF) {
-        if (!(b->safe && s->bi != BINS_NO_HINT && s->best2 <= bins_safe_r2(b, s->bi))) bins_sweep_ball(b, s, own);
+        if (!(b->safe && s->bi != BINS_NO_HINT && s->best2 <= bins_safe_r2(b, s->bi)))
+            bins_sweep_ball(b, s, sx0, sx1, sy0, sy1, (uint32_t)s->cz);
     } else {
         bins_shells(b, s, 1);
     }
@@ -520,6 +530,7 @@ static BINS_INLINE float bins_query(const bins *b, float qx, float qy, float qz,
     // Rounding slack for this query: the grid's own plus a share of the query's magnitude.
     const float qs = b->slack + (bins_abs(qx) + bins_abs(qy) + bins_abs(qz)) * BINS_SLACK_REL;
     bool done = false;
+    int32_t block_x = -1, block_y = -1; // the 2 x 2 block scanned, if any (bins_search skips it)
     if (b->block) {
         // A flat grid: the 2 x 2 columns nearest q (its own and the neighbours across its nearer
         // faces), two runs of contiguous points scanned as fixed windows. Done when the ball of the
@@ -528,6 +539,7 @@ static BINS_INLINE float bins_query(const bins *b, float qx, float qy, float qz,
         const float tx = fm_minf(fm_maxf(gx - 0.5f, 0.0f), (float)(nx - 2));
         const float ty = fm_minf(fm_maxf(gy - 0.5f, 0.0f), (float)(ny - 2));
         const int32_t fx = (int32_t)tx, fy = (int32_t)ty;
+        block_x = fx, block_y = fy;
         const uint32_t c0 = (uint32_t)fy * b->nx + (uint32_t)fx, c1 = c0 + b->nx, last = b->n - BINS_WINDOW;
         const uint32_t *cs = b->cell_start;
         const uint32_t a0 = cs[c0], e0 = cs[c0 + 2u], a1 = cs[c1], e1 = cs[c1 + 2u];
@@ -554,7 +566,7 @@ static BINS_INLINE float bins_query(const bins *b, float qx, float qy, float qz,
         s.qs = qs;
         s.best2 = best2;
         s.bi = bi;
-        bins_search(b, &s);
+        bins_search(b, &s, block_x, block_y);
         best2 = s.best2;
         bi = s.bi;
     }
