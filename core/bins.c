@@ -115,8 +115,9 @@ static float bins_cell_from_density(const float e[3], uint32_t n, uint32_t *flat
 // the real surface each hold tens or hundreds of points and every query scans them all. The bulk along
 // an axis leaves out 1 / BINS_TAIL_DIV of the points at each end (counted in a histogram of at most
 // BINS_HIST_MAX bins over the box, in the cursor scratch). When it spans under half the box along some
-// axis, the grid covers the bulk's box only, sized by the density rule for it, and the points beyond it
-// go to the outermost cells, which reach out to infinity (bins_gap); otherwise the grid is the box.
+// axis, the density rule takes the bulk's extents, and along each such axis the grid covers the bulk
+// only: the points beyond it go to the outermost cells, which reach out to infinity (bins_gap). Every
+// other axis, and every axis of a set without strays, keeps the box.
 #define BINS_TAIL_DIV 100u
 #define BINS_HIST_MAX 1024u
 static void bins_bulk_range(const float *v, uint32_t n, float lo, float e, uint32_t *hist, uint32_t hn,
@@ -137,19 +138,23 @@ static void bins_bulk_range(const float *v, uint32_t n, float lo, float e, uint3
     *bulk_e = (float)(z - a + 1u) * (e / (float)hn);
 }
 
-// The box the grid covers, into glo and ge: the bulk's when it spans under half the box along some
-// axis (a few strays stretch the box), else the box itself (lo, e).
+// The extents the density rule takes into rule (the bulk's when it spans under half the box along
+// some axis, else the box's own e), and the grid's box into glo, ge: the bulk's along the axes the
+// strays stretch, the box (lo, e) along the others.
 static void bins_grid_box(const float *x, const float *y, const float *z, uint32_t n, const float lo[3],
-                          const float e[3], uint32_t *hist, uint32_t cells_max, float glo[3], float ge[3]) {
+                          const float e[3], uint32_t *hist, uint32_t cells_max, float rule[3], float glo[3],
+                          float ge[3]) {
     const float *const v[3] = {x, y, z};
     const uint32_t hn = cells_max < BINS_HIST_MAX ? cells_max : BINS_HIST_MAX;
     bool strays = false;
     for (uint32_t k = 0u; k < 3u; k++) {
-        bins_bulk_range(v[k], n, lo[k], e[k], hist, hn, &glo[k], &ge[k]);
-        strays |= ge[k] < 0.5f * e[k];
+        bins_bulk_range(v[k], n, lo[k], e[k], hist, hn, &glo[k], &rule[k]);
+        ge[k] = rule[k];
+        if (!(rule[k] < 0.5f * e[k])) glo[k] = lo[k], ge[k] = e[k];
+        else strays = true;
     }
     if (!strays)
-        for (uint32_t k = 0u; k < 3u; k++) glo[k] = lo[k], ge[k] = e[k];
+        for (uint32_t k = 0u; k < 3u; k++) rule[k] = e[k];
 }
 
 core_err bins_build(bins *b, float *x, float *y, float *z, uint32_t n,
@@ -176,13 +181,14 @@ core_err bins_build(bins *b, float *x, float *y, float *z, uint32_t n,
     }
     float emax = fm_maxf(e[0], fm_maxf(e[1], e[2]));
     uint32_t flat = 3u;
-    // From here on lo and e are the grid's box: the bulk's when strays stretch the bounding box.
+    float rule[3];
+    // From here on lo and e are the grid's box: the bulk's along axes that strays stretch.
     if (cell_size == 0.0f) {
         float glo[3], ge[3];
-        bins_grid_box(x, y, z, n, lo, e, cursor, cells_max, glo, ge);
+        bins_grid_box(x, y, z, n, lo, e, cursor, cells_max, rule, glo, ge);
         for (uint32_t k = 0u; k < 3u; k++) lo[k] = glo[k], e[k] = ge[k];
     }
-    float cell = cell_size > 0.0f ? cell_size : bins_cell_from_density(e, n, &flat);
+    float cell = cell_size > 0.0f ? cell_size : bins_cell_from_density(rule, n, &flat);
     // A cell far below the coordinates' resolution would make indices meaningless.
     cell = fm_maxf(cell, fm_maxf(emax, mag) * 1.0e-6f);
     if (!(cell > 1.0e-30f)) cell = 1.0f;

@@ -45,9 +45,9 @@ typedef struct bins_storage {
 // 8 such cells, by its area, with a single layer of cells across its thin axis: columns; otherwise by
 // volume), then permutes x, y, z into cell order (in place, American-flag counting sort, <= 2n swaps).
 // When a few stray points stretch the box (the bulk of the points, all but 1 % at each end of an
-// axis, spans less than half of it), the grid covers the bulk's box only, its cells sized by the
-// density rule for the bulk, and the points beyond it go to the outermost cells of each axis, which
-// reach out to infinity: the surface's cells keep a few points each however far the strays lie.
+// axis, spans less than half of it), the density rule takes the bulk's extents, and along each axis
+// so stretched the grid covers the bulk only: the points beyond it go to the outermost cells, which
+// reach out to infinity. The surface's cells keep a few points each however far the strays lie.
 // cell_size > 0 forces cubic cells of that size (grown if the cell count would exceed cells_max); 0 chooses.
 // The cell is grown (x1.05 steps) until nx*ny*nz <= cells_max and every axis <= BINS_AXIS_MAX.
 // Any point set works: one point, all coincident, a line or a plane give a grid of the right shape.
