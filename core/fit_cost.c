@@ -272,14 +272,20 @@ static void footprint_frame_of(const float v[FIT_PARAMS_MAX], footprint_frame *f
     f->k = v[FIT_K];
 }
 
-// Scan point i in the local frame (l) and across the trajectory (*ly, *lz: from the bent centre line);
-// true when it lies under the template.
+// Local point l across the trajectory (*ly, *lz: from the bent centre line, lowered by the base's
+// cross-curvature).
+static inline void footprint_across(const footprint_frame *f, const float l[3], float *ly, float *lz) {
+    *ly = l[1] - (f->qy2 * l[0] + f->qy1) * l[0];
+    *lz = l[2] - (f->qz2 * l[0] + f->qz1) * l[0] - 0.5f * f->k * *ly * *ly;
+}
+
+// Scan point i in the local frame (l) and across the trajectory (footprint_across); true when it lies
+// under the template.
 static inline bool footprint_place(const footprint_frame *f, const pose *ps, const bins *b, uint32_t i, float l[3],
                                    float *ly, float *lz) {
     float q[3] = {b->x[i], b->y[i], b->z[i]};
     geom_apply_inverse_point(ps, q, l);
-    *ly = l[1] - (f->qy2 * l[0] + f->qy1) * l[0];
-    *lz = l[2] - (f->qz2 * l[0] + f->qz1) * l[0] - 0.5f * f->k * *ly * *ly;
+    footprint_across(f, l, ly, lz);
     return fm_absf(l[0]) <= f->half_len && fm_absf(*ly) <= f->half_a;
 }
 
@@ -289,8 +295,7 @@ static inline bool footprint_local(const footprint_frame *f, const pose *ps, con
     float q[3] = {b->x[i], b->y[i], b->z[i]};
     geom_apply_inverse_point(ps, q, l);
     if (fm_absf(l[0]) > f->half_len) return false;
-    *ly = l[1] - (f->qy2 * l[0] + f->qy1) * l[0];
-    *lz = l[2] - (f->qz2 * l[0] + f->qz1) * l[0] - 0.5f * f->k * *ly * *ly;
+    footprint_across(f, l, ly, lz);
     return fm_absf(*ly) <= f->half_a;
 }
 
@@ -478,7 +483,7 @@ static bool feasible(const fit_state *st, const float v[FIT_PARAMS_MAX], pose *p
         if (!(fm_absf(v[p]) <= CORE_LENGTH_MAX)) return false;
     if (!(v[FIT_W] > 0.0f) || v[FIT_A] < ridge_a_over_w_min(v[FIT_S]) * v[FIT_W] || !(v[FIT_LEN] > 0.0f)) return false;
     if (!(v[FIT_S] >= RIDGE_S_MIN && v[FIT_S] <= RIDGE_S_MAX)) return false;
-    if (!(fm_absf(v[FIT_K]) * 0.5f * v[FIT_A] <= RIDGE_CROSS_SLOPE_MAX)) return false; // as ridge_sample
+    if (!ridge_cross_slope_ok(v[FIT_K], v[FIT_A])) return false; // as ridge_sample
     fit_pose_of(&st->ref, v, ps);
     for (uint32_t i = 0; i < 3u; i++) {
         float margin = 0.25f * st->extent;

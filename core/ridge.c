@@ -277,6 +277,8 @@ static void profile_at(const profile_line *pl, const ridge_template *t, float si
     }
 }
 
+bool ridge_cross_slope_ok(float k, float a) { return fm_absf(k) * 0.5f * a <= RIDGE_CROSS_SLOPE_MAX; }
+
 static core_err shape_check(const ridge_shape *s) {
     const float *v[3] = {s->c1, s->c2, s->c3};
     if (!fm_isfinite(s->h) || !fm_isfinite(s->w) || !fm_isfinite(s->a) || !fm_isfinite(s->tip_r))
@@ -294,7 +296,7 @@ static core_err shape_check(const ridge_shape *s) {
             if (fm_absf(v[k][c]) > CORE_LENGTH_MAX) return CORE_ERR_ARG;
     if (!(s->s >= RIDGE_S_MIN && s->s <= RIDGE_S_MAX)) return CORE_ERR_ARG;
     if (!(s->w > 0.0f) || !(s->a >= ridge_a_over_w_min(s->s) * s->w) || s->tip_r < 0.0f) return CORE_ERR_ARG;
-    if (!(fm_absf(s->k) * 0.5f * s->a <= RIDGE_CROSS_SLOPE_MAX)) return CORE_ERR_ARG;
+    if (!ridge_cross_slope_ok(s->k, s->a)) return CORE_ERR_ARG;
     if (s->probe != RIDGE_PROBE_SURFACE && s->probe != RIDGE_PROBE_CENTRES && s->probe != RIDGE_PROBE_VERTICAL)
         return CORE_ERR_ARG;
     return CORE_OK;

@@ -12,6 +12,7 @@
 #ifndef CORE_RIDGE_H
 #define CORE_RIDGE_H
 
+#include <stdbool.h> // bool
 #include <stdint.h> // uint32_t
 #include "config.h" // TEMPLATE_POINTS_MAX, RIDGE_PROFILE_SAMPLES_MAX, CORE_LENGTH_MAX
 #include "err.h"    // core_err
@@ -35,6 +36,10 @@ float ridge_a_over_w_min(float s);
 // CORE_ERR_ARG. The curved base is the flat one sheared along the normal (z += k y^2 / 2), which is
 // the true surface to second order in the slope; beyond 1 (45 deg) that stops being a base.
 #define RIDGE_CROSS_SLOPE_MAX 1.0f
+// True when cross-curvature k (1/mm) keeps the base slope at the wings' ends, |k| a / 2 for total
+// width a, within RIDGE_CROSS_SLOPE_MAX (false for a NaN k): the one rule the sampler, the fit's
+// feasibility and a given start share.
+bool ridge_cross_slope_ok(float k, float a);
 
 // How the scan points were recorded, and so which surface the template must be (tip compensation).
 typedef enum ridge_probe {

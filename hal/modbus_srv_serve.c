@@ -4,7 +4,6 @@
 // modbus_mapping_t window at exactly the registers the request names (filled by the read callback,
 // or already validated and applied by the write callback) and letting modbus_reply frame it.
 #include <errno.h>            // errno
-#include <poll.h>             // poll
 #include <string.h>           // memset
 #include <sys/socket.h>       // accept, setsockopt, SO_TIMESTAMPNS
 #include <unistd.h>           // close
@@ -241,14 +240,11 @@ int modbus_srv_poll(modbus_srv *s, uint32_t timeout_us, uint64_t now_us) {
 }
 
 bool modbus_srv_readable(const modbus_srv *s) {
-    struct pollfd p[MODBUS_SRV_CLIENTS_MAX + 1];
-    nfds_t n = 0;
-    if (s->listen_fd >= 0)
-        p[n++] = (struct pollfd){.fd = s->listen_fd, .events = POLLIN};
-    for (unsigned i = 0; i < MODBUS_SRV_CLIENTS_MAX; i++)
-        if (s->client_fd[i] >= 0 && s->partial_since_us[i] == 0) // as modbus_srv_fds: partial ones are peeked
-            p[n++] = (struct pollfd){.fd = s->client_fd[i], .events = POLLIN};
-    return n > 0 && poll(p, n, 0) > 0;
+    fd_set set;
+    FD_ZERO(&set);
+    int max_fd = modbus_srv_fds(s, &set, -1);
+    struct timeval now = {0, 0}; // a look, never a wait
+    return max_fd >= 0 && select(max_fd + 1, &set, NULL, NULL, &now) > 0;
 }
 
 bool modbus_srv_waiting(const modbus_srv *s) {

@@ -197,7 +197,7 @@ bool fit_start_from_params(fit_state *st, const fit_params *p, fit_start *out) {
     out->h_min_abs = 0.0f;
     out->owner = -1;
     if (!(p->w > 0.0f) || p->a < RIDGE_A_OVER_W_MIN * p->w || !(p->len > 0.0f)) return false;
-    if (!(fm_absf(p->k) * 0.5f * p->a <= RIDGE_CROSS_SLOPE_MAX)) return false; // a base the template cannot be
+    if (!ridge_cross_slope_ok(p->k, p->a)) return false; // a base the template cannot be
     for (uint32_t q = 0; q < FIT_PARAM_COUNT; q++)
         if (!(fm_absf(out->intr[q]) <= CORE_LENGTH_MAX)) return false; // non-finite, or too long to square
     for (uint32_t k = 0; k < 3u; k++)
