@@ -1,7 +1,8 @@
 // The objective: parameters -> (cached) template sample -> pose -> distances to the scan.
-// Stages marked surface_only (AUTO's refinement) minimise instead the mean squared orthogonal
-// distance from the footprint's scan points to the template profile (Huber beyond ls_cap, outliers
-// beyond FIT_HUBER_FAR caps), which has no point-spacing floor and no bumps at sub-spacing scale,
+// Stages marked surface_only (AUTO's refinement) minimise instead the mean squared residual of the
+// footprint's scan points to the template profile (the orthogonal distance, or with noise mostly along
+// the base normal the height over the profile weighted by its slope: ls_residual; Huber beyond ls_cap,
+// outliers beyond FIT_HUBER_FAR caps), which has no point-spacing floor and no bumps at sub-spacing scale,
 // unlike the point-to-point M, plus the template's side (fit_cover.c: probes on the template to their
 // nearest scan points), so that stage is two-sided like the M stages, and the bend's gauge.
 // M is the paper's eq. 4 (plain mean over template points of the capped nearest distance, warm-started
@@ -98,6 +99,7 @@ void fit_profile_init(fit_state *st) {
     ridge_template *t = &st->tmpl[0];
     st->tkey_valid[0] = false;
     st->unit_n = 0;
+    st->ls_eps = 1.0f; // unweighted until a surface stage estimates the noise's shape
     st->ps.valid = st->ps_dh.valid = st->ps_dw.valid = st->ps_ds.valid = st->ps_s0.valid = false;
     // A fixed valid shape: the sampler cannot refuse it (unit_n = 0 would make every residual |z|).
     if (ridge_sample(&s, FIT_SURFACE_M, t) != CORE_OK || t->prof_n < 2u) return;
@@ -252,6 +254,60 @@ static inline float profile_distance(const fit_state *st, float y, float z, floa
     return profile_nearest(&st->ps, y, z, cap, &ny, &nz);
 }
 
+// The surface least squares' residual. Orthogonal residuals see a point's noise only across the
+// profile: with noise of variance s_u^2 along the base normal u (the template's z) and s_t^2 across it
+// (eps = s_t^2 / s_u^2), E[d^2] = d0^2 + s_u^2 (c^2 + eps (1 - c^2)), c = n . u the cosine of the
+// profile's slope under the point. A height map's noise is vertical (eps near 0), so steep flanks carry
+// less of it and the plain sum of squares bought noise away by steepening the template: h read high,
+// growing with the noise's square (+1 % at 0.2 mm on a 2 mm cosine from the probe, +0.4 % from the
+// laser, whose noise is along the camera ray). Dividing d by sqrt(c^2 + eps (1 - c^2)) (the first-order,
+// Sampson, likelihood residual) took only half of it away: the orthogonal distance to a curved profile
+// has a second-order part, the curvature times the noise's square along the tangent, which moves the
+// optimum by as much (the geometric circle fit's radius bias, sigma^2 / 2R). So the residual is the
+// height above the profile at the point's across position, v = z - g(y), over sqrt(1 + eps g'(y)^2):
+// with noise along u, v is the noise itself whatever the profile's slope or curvature, E[r^2] = r0^2 +
+// s_u^2 for eps 0; for a straight flank and any eps it is the Mahalanobis distance, whose square has
+// the mean s_u^2 + r0^2 on every slope. eps is estimated from the scan (fit_footprint_noise_shape), 1
+// (the plain orthogonal distance, as before) when the scan does not decide it, never below
+// FIT_LS_EPS_MIN: there the noise is no longer along u (a probe's lateral error, a ball tip's
+// envelope, a laser's oblique ray), and a wall's residual stays bounded. The weight 1 + eps g'^2 is
+// linear between the vertices, so the objective stays continuous in the shape and pose.
+#define FIT_LS_EPS_MIN 0.02f
+// The squared slope a wall counts with (a vertical segment: 1 / tan^2 of 3 deg).
+#define FIT_LS_SLOPE2_MAX 365.0f
+
+// g'^2 of segment k, at most FIT_LS_SLOPE2_MAX.
+static inline float segment_slope2(const fit_profile *pf, uint32_t k) {
+    float ey = pf->ey[k], ez = pf->ez[k];
+    return ez * ez < FIT_LS_SLOPE2_MAX * ey * ey ? ez * ez / (ey * ey) : FIT_LS_SLOPE2_MAX;
+}
+
+// g'^2 at vertex k: the mean of its two segments'; 0 on the flat ends (the weight leaves the base
+// continuously).
+static inline float vertex_slope2(const fit_profile *pf, uint32_t k) {
+    if (k == 0u || k + 1u >= pf->n || !(pf->y[k] > pf->flat_lo && pf->y[k] < pf->flat_hi)) return 0.0f;
+    return 0.5f * (segment_slope2(pf, k - 1u) + segment_slope2(pf, k));
+}
+
+// The weighted residual (z - g(y)) / sqrt(1 + eps g'(y)^2) at (y, z) on *pf (signed: + above the
+// profile), with its gradient in (y, z) in (*gy, *gz). For st->ls_eps < 1 only.
+static float ls_residual(const fit_state *st, const fit_profile *pf, float y, float z, float *gy, float *gz) {
+    uint32_t n = pf->n;
+    *gy = 0.0f, *gz = 1.0f;
+    if (n < 2u) return z;
+    if (y <= pf->flat_lo) return z - pf->z[0];
+    if (y >= pf->flat_hi) return z - pf->z[n - 1u];
+    uint32_t k = fit_profile_segment(pf, y);
+    float ey = pf->ey[k];
+    if (!(ey > 0.0f)) return z - pf->z[k];
+    float t = fm_clampf((y - pf->y[k]) / ey, 0.0f, 1.0f), slope = pf->ez[k] / ey, eps = st->ls_eps;
+    float q0 = 1.0f + eps * vertex_slope2(pf, k), q1 = 1.0f + eps * vertex_slope2(pf, k + 1u);
+    float q = q0 + t * (q1 - q0), s = 1.0f / fm_sqrtf(q), v = z - (pf->z[k] + t * pf->ez[k]);
+    *gz = s;
+    *gy = -slope * s - 0.5f * v * ((q1 - q0) / ey) * s * s * s;
+    return v * s;
+}
+
 // The template's footprint in its bent local frame, shared by every footprint loop so they select the
 // same points: |x| <= len/2 and |y - bend(x)| <= a/2, the bend being the trajectory offset
 // w1(x) c1 + w3(x) c3 with w1 = x (x - len/2) / L2, w3 = x (x + len/2) / L2 (L2 = len^2 / 2), i.e.
@@ -392,6 +448,65 @@ static bool footprint_covers(const fit_state *st, const pose *ps, const float v[
     return moved < 0.5f * st->fp_margin;
 }
 
+// The squared in-plane distance within which two consecutive points of the list, taken every
+// `stride`-th, are neighbours: the subset's and the list's strides through the scan apart,
+// FIT_NEIGHBOUR_GAP times.
+static float neighbour_gap2(const fit_state *st, uint32_t stride) {
+    const bins *b = st->scan;
+    float gap = FIT_NEIGHBOUR_GAP * st->spacing * (float)(b->n / (st->sub_n ? st->sub_n : 1u) + 1u) *
+                (float)(st->sub_n / (st->fp_n ? st->fp_n : 1u) > 1u ? 2u : 1u) * (float)stride;
+    return gap * gap;
+}
+
+// The pairs fit_footprint_noise_shape needs, and the least variance of their c^2 (a footprint with
+// next to no slope among its pairs cannot tell the noise across from the noise along u).
+#define FIT_LS_SHAPE_PAIRS_MIN 32u
+#define FIT_LS_SHAPE_XVAR_MIN 1e-3f
+
+// fit_footprint_noise_shape at pose ps (footprint gathered, st->ps the profile of v). Half the squared
+// difference of two neighbours' signed residuals is their noise's variance across the profile (the
+// misfit, smooth, cancels), s_u^2 (c^2 + eps (1 - c^2)) = a + b c^2: a line in c^2 whose value at 0 over
+// its value at 1 is eps.
+static void noise_shape(fit_state *st, const pose *ps, const float v[FIT_PARAMS_MAX]) {
+    st->ls_eps = 1.0f;
+    float hs, foot_lo, foot_hi, foot_y;
+    foot_band(st, v, &hs, &foot_lo, &foot_hi, &foot_y);
+    footprint_frame f;
+    footprint_frame_of(v, &f);
+    uint32_t stride = st->sub_n / (st->stage_sub ? st->stage_sub : 1u);
+    if (stride == 0u) stride = 1u;
+    const float cap = st->ls_cap, near2 = neighbour_gap2(st, stride);
+    float n = 0.0f, sx = 0.0f, sxx = 0.0f, sq = 0.0f, sxq = 0.0f, r_prev = 0.0f, c2_prev = 1.0f, l_prev[2] = {0, 0};
+    bool have_prev = false;
+    for (uint32_t j = 0; j < st->fp_n; j += stride) {
+        float l[3], ly = 0.0f, lz = 0.0f, ny, nz;
+        bool used = footprint_local(&f, ps, st->scan, st->fp_idx[j], l, &ly, &lz);
+        used = used && !(hs * lz > foot_lo && hs * lz < foot_hi && fm_absf(ly) < foot_y);
+        float d = used ? profile_nearest(&st->ps, ly, lz, cap, &ny, &nz) : cap;
+        if (!(d < cap)) { // outside the least squares or an outlier: breaks the chain of neighbours
+            have_prev = false;
+            continue;
+        }
+        float r = lz >= nz ? d : -d, c2 = 1.0f;
+        if (ly > st->ps.flat_lo && ly < st->ps.flat_hi) { // on the bump: its segment's cos^2 = 1 / (1 + g'^2)
+            uint32_t k = fit_profile_segment(&st->ps, ly);
+            c2 = 1.0f / (1.0f + segment_slope2(&st->ps, k));
+        }
+        float dx = l[0] - l_prev[0], dy = l[1] - l_prev[1];
+        if (have_prev && dx * dx + dy * dy <= near2) {
+            float e = r - r_prev, q = 0.5f * e * e, x = 0.5f * (c2 + c2_prev);
+            n += 1.0f, sx += x, sxx += x * x, sq += q, sxq += x * q;
+        }
+        have_prev = true, r_prev = r, c2_prev = c2, l_prev[0] = l[0], l_prev[1] = l[1];
+    }
+    if (n < (float)FIT_LS_SHAPE_PAIRS_MIN) return;
+    float mx = sx / n, mq = sq / n, vx = sxx / n - mx * mx;
+    if (!(vx > FIT_LS_SHAPE_XVAR_MIN)) return;
+    float slope = (sxq / n - mx * mq) / vx, at0 = mq - slope * mx, at1 = at0 + slope;
+    if (!(at1 > 0.0f)) return;
+    st->ls_eps = fm_clampf(at0 / at1, FIT_LS_EPS_MIN, 1.0f);
+}
+
 // Footprint residuals of T(v) at pose ps: over the listed subset points lying under the template
 // (|x| <= len/2, |y - bend| <= a/2), every `stride`-th, the orthogonal (y, z) distance to the profile,
 // capped at `cap`; the mean of d (squared = false) or d^2 (true), and the count. A template with no
@@ -412,6 +527,7 @@ static float footprint_term(fit_state *st, const pose *ps, const float v[FIT_PAR
     float sum = 0.0f;
     uint32_t count = 0, under = 0;
     const bool surface_ls = squared && st->stage_surface;
+    if (surface_ls && st->ls_ref == 0u) noise_shape(st, ps, v); // the stage's weights, fixed with its points
     ls_select sel;
     ls_select_of(st, &sel);
     sel.fixed = sel.fixed && surface_ls;
@@ -421,7 +537,9 @@ static float footprint_term(fit_state *st, const pose *ps, const float v[FIT_PAR
         under++;
         float zl = hs * lz;
         if (zl > foot_lo && zl < foot_hi && fm_absf(ly) < foot_y) continue;
-        float d = profile_distance(st, ly, lz, surface_ls ? FIT_HUBER_FAR * cap : cap);
+        float d, gy, gz;
+        if (surface_ls && st->ls_eps < 1.0f) d = fm_absf(ls_residual(st, &st->ps, ly, lz, &gy, &gz));
+        else d = profile_distance(st, ly, lz, surface_ls ? FIT_HUBER_FAR * cap : cap);
         sum += surface_ls ? huber_loss(d, cap) : squared ? d * d : d;
         count++;
     }
@@ -573,6 +691,14 @@ static void bend_gauge_rows(const float v[FIT_PARAMS_MAX], uint32_t np, const ui
 #define FIT_LM_DS 0.01f
 #define FIT_LM_DANGLE 1e-3f
 
+// The residual of the least squares at (y, z) on *pf: the weighted one (ls_residual) or the orthogonal
+// distance capped at lim.
+static inline float residual_on(const fit_state *st, const fit_profile *pf, bool weighted, float y, float z, float lim) {
+    float a, b;
+    if (weighted) return ls_residual(st, pf, y, z, &a, &b);
+    return profile_nearest(pf, y, z, lim, &a, &b);
+}
+
 // fit_footprint_normal_eq's pass; with u (2 x np, row-major), also each point's squared residual d^2
 // times (J u_k)^2 into acc[k], d^2 into acc[2] and the count into acc[3].
 static core_err normal_eq_pass(fit_state *st, const float v[FIT_PARAMS_MAX], uint32_t np,
@@ -624,6 +750,7 @@ static core_err normal_eq_pass(fit_state *st, const float v[FIT_PARAMS_MAX], uin
     if (stride == 0u) stride = 1u;
     ls_select sel;
     ls_select_of(st, &sel);
+    const bool weighted = st->ls_eps < 1.0f;
     uint32_t rows = 0; // the scan side's points in the least squares (capped ones too: they count in its mean)
     for (uint32_t j = 0; j < st->fp_n; j += stride) {
         float l[3], ly, lz;
@@ -633,10 +760,17 @@ static core_err normal_eq_pass(fit_state *st, const float v[FIT_PARAMS_MAX], uin
         float zl = hs * lz;
         if (zl > foot_lo && zl < foot_hi && fm_absf(ly) < foot_y) continue;
         rows++;
-        float cy, cz, d = profile_nearest(&st->ps, ly, lz, lim, &cy, &cz);
-        if (!(d < lim) || !(d > 0.0f)) continue; // capped (constant) or on the profile (no direction)
-        float wt = d <= cap ? 1.0f : cap / d;    // the surface stages' Huber loss: its IRLS weight
-        float gy = (ly - cy) / d, gz = (lz - cz) / d;
+        float r, gy, gz; // the residual (signed for the weighted one) and its gradient in (ly, lz)
+        if (weighted) {
+            r = ls_residual(st, &st->ps, ly, lz, &gy, &gz);
+            if (!(fm_absf(r) < lim)) continue; // capped (constant)
+        } else {
+            float cy, cz;
+            r = profile_nearest(&st->ps, ly, lz, lim, &cy, &cz);
+            if (!(r < lim) || !(r > 0.0f)) continue; // capped (constant) or on the profile (no direction)
+            gy = (ly - cy) / r, gz = (lz - cz) / r;
+        }
+        float ar = fm_absf(r), wt = ar <= cap ? 1.0f : cap / ar; // the surface stages' Huber loss: its IRLS weight
         float w1d = (2.0f * l[0] - half_len) / L2, w3d = (2.0f * l[0] + half_len) / L2;
         float ycd = w1d * v[FIT_C1Y] + w3d * v[FIT_C3Y], zcd = w1d * v[FIT_C1Z] + w3d * v[FIT_C3Z];
         // The cross-curvature's share: lz falls by k ly^2 / 2, so a move of ly by d moves lz by -k ly d.
@@ -650,12 +784,10 @@ static core_err normal_eq_pass(fit_state *st, const float v[FIT_PARAMS_MAX], uin
                 J[k] = gyk * (dl[1] - ycd * dl[0]) + gz * (dl[2] - zcd * dl[0]);
             } else if (p == FIT_H || p == FIT_W) {
                 const fit_profile *pf = p == FIT_H ? &st->ps_dh : &st->ps_dw;
-                float ny, nz;
-                J[k] = (profile_nearest(pf, ly, lz, lim, &ny, &nz) - d) / (p == FIT_H ? dh : dw);
+                J[k] = (residual_on(st, pf, weighted, ly, lz, lim) - r) / (p == FIT_H ? dh : dw);
             } else if (p == FIT_S) {
-                float ny, nz;
-                J[k] = (profile_nearest(&st->ps_ds, ly, lz, lim, &ny, &nz) -
-                        profile_nearest(&st->ps_s0, ly, lz, lim, &ny, &nz)) / ds;
+                J[k] = (residual_on(st, &st->ps_ds, weighted, ly, lz, lim) -
+                        residual_on(st, &st->ps_s0, weighted, ly, lz, lim)) / ds;
             } else if (p == FIT_C1Y) {
                 J[k] = -gyk * w1;
             } else if (p == FIT_C1Z) {
@@ -668,14 +800,14 @@ static core_err normal_eq_pass(fit_state *st, const float v[FIT_PARAMS_MAX], uin
                 J[k] = 0.0f; // a, len, k: no derivative (fit_lm runs only without them)
             }
         }
-        for (uint32_t r = 0; r < np; r++) {
-            b[r] += wt * J[r] * d;
-            for (uint32_t c = r; c < np; c++) A[r * np + c] += wt * J[r] * J[c];
+        for (uint32_t q = 0; q < np; q++) {
+            b[q] += wt * J[q] * r;
+            for (uint32_t c = q; c < np; c++) A[q * np + c] += wt * J[q] * J[c];
         }
         if (u) {
             float ju0 = 0.0f, ju1 = 0.0f;
-            for (uint32_t r = 0; r < np; r++) ju0 += J[r] * u[r], ju1 += J[r] * u[np + r];
-            acc[0] += d * d * ju0 * ju0, acc[1] += d * d * ju1 * ju1, acc[2] += d * d, acc[3] += 1.0f;
+            for (uint32_t q = 0; q < np; q++) ju0 += J[q] * u[q], ju1 += J[q] * u[np + q];
+            acc[0] += r * r * ju0 * ju0, acc[1] += r * r * ju1 * ju1, acc[2] += r * r, acc[3] += 1.0f;
         }
     }
     if (st->stage_surface) { // the objective's template side (fit_evaluate); not the final covariance's
@@ -737,10 +869,7 @@ core_err fit_footprint_residual_stats(fit_state *st, const float v[FIT_PARAMS_MA
     const bins *b = st->scan;
     footprint_frame f;
     footprint_frame_of(v, &f);
-    // Neighbours in the list's own sampling: the subset's and the list's strides through the scan apart.
-    float gap = FIT_NEIGHBOUR_GAP * st->spacing * (float)(b->n / (st->sub_n ? st->sub_n : 1u) + 1u) *
-                (float)(st->sub_n / (st->fp_n ? st->fp_n : 1u) > 1u ? 2u : 1u);
-    const float cap = st->ls_cap, near2 = gap * gap;
+    const float cap = st->ls_cap, near2 = neighbour_gap2(st, 1u);
     float ss = 0.0f, s_pp = 0.0f, s_00 = 0.0f, s_11 = 0.0f, r_prev = 0.0f, l_prev[2] = {0.0f, 0.0f};
     uint32_t n = 0, pairs = 0, i_prev = UINT32_MAX;
     for (uint32_t j = 0; j < st->fp_n; j++) {
@@ -749,12 +878,13 @@ core_err fit_footprint_residual_stats(fit_state *st, const float v[FIT_PARAMS_MA
         bool used = footprint_local(&f, &ps, b, i, l, &ly, &lz);
         float zl = hs * lz;
         used = used && !(zl > foot_lo && zl < foot_hi && fm_absf(ly) < foot_y);
-        float d = used ? profile_distance(st, ly, lz, cap) : cap;
+        float gy, gz, r = 0.0f, d = cap;
+        if (used && st->ls_eps < 1.0f) r = ls_residual(st, &st->ps, ly, lz, &gy, &gz), d = fm_absf(r);
+        else if (used) d = profile_distance(st, ly, lz, cap), r = lz >= fit_profile_height_at(&st->ps, ly) ? d : -d;
         if (!(d < cap)) { // not in the least squares (or capped: an outlier): breaks the chain of neighbours
             i_prev = UINT32_MAX;
             continue;
         }
-        float r = lz >= fit_profile_height_at(&st->ps, ly) ? d : -d;
         ss += r * r;
         n++;
         // In-plane distance only: a 3D one would prefer pairs of similar noise (similar heights).
@@ -769,6 +899,16 @@ core_err fit_footprint_residual_stats(fit_state *st, const float v[FIT_PARAMS_MA
     }
     out->n = n, out->ss = ss, out->pairs = pairs;
     out->rho = s_00 > 0.0f && s_11 > 0.0f ? s_pp / fm_sqrtf(s_00 * s_11) : 0.0f;
+    return CORE_OK;
+}
+
+core_err fit_footprint_noise_shape(fit_state *st, const float v[FIT_PARAMS_MAX]) {
+    st->ls_eps = 1.0f;
+    pose ps;
+    if (!feasible(st, v, &ps)) return CORE_OK;
+    if (!footprint_covers(st, &ps, v)) footprint_gather(st, &ps, v);
+    profile_scale(st, v[FIT_H], v[FIT_W], v[FIT_S]);
+    noise_shape(st, &ps, v);
     return CORE_OK;
 }
 

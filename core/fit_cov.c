@@ -1,6 +1,6 @@
 // The uncertainty of the measured h and w, as GUM propagates it (JCGM 100, 5.1 and annex G).
 //
-// The reported template is the optimum of the footprint's orthogonal least squares (AUTO's and D's
+// The reported template is the optimum of the footprint's least squares (AUTO's and D's
 // last stage, fit_lm.c). Linearised about it, the free parameters p have the covariance
 // V = s^2 (J^T J)^-1 (J the residuals' Jacobian, from the same normal equations the fit solves), s^2 =
 // sum r^2 / (N_eff - np) the residual variance. Correlations matter: h moves with the base height TZ and
@@ -12,8 +12,10 @@
 // a straight ridge) is dropped at its pivot: it is unidentifiable, so fixing it changes neither the
 // fit nor the other parameters' variance.
 //
-// The residuals' variance is not the same everywhere (a height map's vertical noise: a flank's
-// orthogonal residual carries cos^2 of its slope of it, the base's all of it), so V is the sandwich
+// The residuals are the fit's own (fit_cost.c's ls_residual: the height over the profile weighted by
+// the slope, with the noise's shape eps estimated again at the optimum; the orthogonal distance when
+// the noise is isotropic), and so is their Jacobian. Their variance is still not the same everywhere
+// (eps is floored and estimated; a profile the family misfits), so V is the sandwich
 // (J^T J)^-1 (sum r_i^2 J_i J_i^T) (J^T J)^-1 (White's heteroscedasticity-consistent form, each point's
 // own squared residual standing for its variance), times N / (N - np); s^2 still gives the degrees of
 // freedom.
@@ -121,10 +123,11 @@ static void solve_dropping(const float *A, const float *diag0, uint32_t q, const
 
 // The variances of the measured h and w (*vh, *vw) when the residuals' variance is not the same on
 // every point: the sandwich (J^T J)^-1 (sum r_i^2 J_i J_i^T) (J^T J)^-1 (heteroscedasticity-consistent,
-// White's), times N / (N - np) for the parameters' degrees of freedom. WHY: a height map's noise is
-// vertical, so a flank's orthogonal residuals carry cos^2 of its slope of it, the base's all of it; one
-// variance for all (the base's: most points) overstated the flank-borne w's sigma (probe scatter /
-// sigma 0.80; now 0.98). *ok false (vh, vw untouched) when there are too few residuals.
+// White's), times N / (N - np) for the parameters' degrees of freedom. WHY: with the plain orthogonal
+// residuals a height map's vertical noise reached a flank's by cos^2 of its slope, the base's whole;
+// one variance for all (the base's: most points) overstated the flank-borne w's sigma (probe scatter /
+// sigma 0.80; 0.98 with the sandwich). The weighted residuals even that out only as far as eps is
+// right (floored, estimated), and a misfit profile's residuals differ by place anyway. *ok false (vh, vw untouched) when there are too few residuals.
 static core_err residual_sandwich(fit_state *st, const float v[FIT_PARAMS_MAX], const float *A0, const float *diag0,
                                   uint32_t np, const uint8_t idx[FIT_PARAMS_MAX], uint32_t ns, const float gh[3],
                                   const float gw[3], float *vh, float *vw, bool *ok) {
@@ -198,7 +201,9 @@ core_err fit_uncertainty_of(fit_state *st, const float v[FIT_PARAMS_MAX], float 
     float A[FIT_PARAMS_MAX * FIT_PARAMS_MAX], b[FIT_PARAMS_MAX];
     uint32_t sub = st->stage_sub;
     st->stage_sub = st->sub_n; // every footprint point (the normal equations' stride is sub_n / stage_sub)
-    core_err e = fit_footprint_normal_eq(st, v, np, idx, A, b);
+    // The weighted residuals the fit minimised (fit_cost.c), their noise's shape taken at the optimum.
+    core_err e = fit_footprint_noise_shape(st, v);
+    if (e == CORE_OK) e = fit_footprint_normal_eq(st, v, np, idx, A, b);
     st->stage_sub = sub;
     if (e != CORE_OK) return e;
     fit_residual_stats rs;

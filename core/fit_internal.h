@@ -33,13 +33,22 @@ core_err fit_footprint_ms(fit_state *st, const float v[FIT_PARAMS_MAX], uint32_t
     (FIT_MASK_POSE | FIT_MASK_HW | FIT_BIT(FIT_C1Y) | FIT_BIT(FIT_C1Z) | FIT_BIT(FIT_C3Y) | FIT_BIT(FIT_C3Z) | FIT_BIT(FIT_S))
 // The Gauss-Newton normal equations of the footprint's least squares at v over the np parameters
 // idx[0..np-1] (pose moves, h, w, the bend offsets): A = sum J^T J (np x np, row-major), b = sum J^T r
-// over the points footprint_term's least squares uses below the cap (r the orthogonal distance; pose
-// and bend derivatives by the chain rule through the nearest profile point, h and w by forward
+// over the points footprint_term's least squares uses below the cap (r its residual: the weighted
+// height over the profile, or the orthogonal distance; pose and bend derivatives by the chain rule
+// through the profile point under it or the nearest one, h and w by forward
 // differences of the profile model). One pass over the footprint, counted as one evaluation. A, b
 // zero when v is infeasible. Returns CORE_OK.
 core_err fit_footprint_normal_eq(fit_state *st, const float v[FIT_PARAMS_MAX], uint32_t np,
                                  const uint8_t idx[FIT_PARAMS_MAX], float A[FIT_PARAMS_MAX * FIT_PARAMS_MAX],
                                  float b[FIT_PARAMS_MAX]);
+// The noise's shape for the footprint's least squares at v (st->ls_eps): the variance across the base
+// normal over the variance along it, from the half squared differences of neighbouring points' signed
+// residuals regressed on (n . u)^2 (n the profile's normal under them, u the base normal), over the
+// footprint list at the stage's stride; in [FIT_LS_EPS_MIN, 1], and 1 (isotropic: unweighted) when the
+// pairs do not decide it (too few, too little slope among them, no variance along u). fit_cost.c's
+// surface stages take it at their first evaluation; the covariance's passes at the optimum. Not
+// counted as an evaluation. Returns CORE_OK (ls_eps 1 when v is infeasible).
+core_err fit_footprint_noise_shape(fit_state *st, const float v[FIT_PARAMS_MAX]);
 // The pass of fit_footprint_normal_eq (stride as the caller sets it) with each row's own residual: for
 // the two np-vectors u[0..np-1], u[np..2np-1], acc[k] = sum over its points of r^2 (J u_k)^2 (k = 0,
 // 1), acc[2] = sum r^2, acc[3] the points.

@@ -83,6 +83,16 @@ static bool damped_solve(const float *A, const float *b, uint32_t n, float lambd
     return true;
 }
 
+// Takes the fullness out of the stored equations: its row and column zeroed (it gets x = 0).
+static void hold_fullness(fit_minimiser *mn) {
+    const uint32_t np = mn->lm_np;
+    for (uint32_t k = 0; k < np; k++) {
+        if (mn->lm_idx[k] != FIT_S) continue;
+        for (uint32_t c = 0; c < np; c++) mn->lm_A[k * np + c] = 0.0f, mn->lm_A[c * np + k] = 0.0f;
+        mn->lm_b[k] = 0.0f;
+    }
+}
+
 // One evaluation; its outcome (FIT_LM_GO_ON, FIT_LM_CONVERGED or FIT_LM_HAND_OVER) in *out.
 static core_err lm_iterate(fit_state *st, fit_lm_outcome *out) {
     fit_minimiser *mn = &st->mn;
@@ -108,14 +118,12 @@ static core_err lm_iterate(fit_state *st, fit_lm_outcome *out) {
     float x[FIT_PARAMS_MAX];
     // Fullness held at a bound it presses against (the bead's 1, the long tail's -1) leaves the
     // system: a clamped step would no longer be the solution for the others, and every trial would
-    // fail. Its row and column are zeroed in the stored equations (it gets x = 0).
+    // fail.
     for (uint32_t k = 0; k < np; k++) {
         uint32_t p = mn->lm_idx[k];
         if (p != FIT_S) continue;
         bool pressing = (mn->v[p] <= mn->lo[p] && mn->lm_b[k] > 0.0f) || (mn->v[p] >= mn->hi[p] && mn->lm_b[k] < 0.0f);
-        if (!pressing) continue;
-        for (uint32_t c = 0; c < np; c++) mn->lm_A[k * np + c] = 0.0f, mn->lm_A[c * np + k] = 0.0f;
-        mn->lm_b[k] = 0.0f;
+        if (pressing) hold_fullness(mn);
     }
     // A singular system at this damping: damp harder (no evaluation spent; bounded by LAMBDA_MAX).
     for (uint32_t tries = 0; !damped_solve(mn->lm_A, mn->lm_b, np, mn->lm_lambda, x); tries++) {
@@ -157,6 +165,7 @@ static core_err lm_iterate(fit_state *st, fit_lm_outcome *out) {
     // the next pass has it again.
     if (!(c < FIT_COST_INFEASIBLE) && !mn->lm_hold_s && (mn->free_mask & FIT_BIT(FIT_S))) {
         mn->lm_hold_s = true;
+        hold_fullness(mn); // and the others' step solved without it: the one that moved it is not theirs
         return *out = FIT_LM_GO_ON, CORE_OK;
     }
     mn->lm_lambda *= FIT_LM_LAMBDA_UP;

@@ -217,6 +217,9 @@ typedef struct fit_state {
     // (fit_cost.c), so the point set stays fixed while the stage moves the template.
     pose ls_pose;
     float ls_v[FIT_PARAMS_MAX];
+    // The noise's variance across the base normal over its variance along it, estimated at that first
+    // evaluation (fit_footprint_noise_shape): the least squares' gradient weights (1: isotropic, none).
+    float ls_eps;
     fit_minimiser mn;
     pose ref;                    // reference pose of the current stage (moves are relative to it)
     float h_sign, h_min_abs;

@@ -87,7 +87,8 @@ static void template_side_keeps_to_the_data(void) {
 // The stage's gradient: away from the fit (h up 30 % so the crest's probes leave their gap, the pose
 // and the bend moved, the ends' offsets unequal so the gauge is active), 2 b / N from the normal
 // equations must match central differences of the stage's cost for the pose moves, h, w and the bend:
-// the Huber weights (crest points beyond the cap), the template side's rows (J = g.(dq - dP), weighted
+// the Huber weights (crest points beyond the cap), the weighted residuals (the height over the
+// profile scaled by the slope's weight), the template side's rows (J = g.(dq - dP), weighted
 // N / probes) and the gauge's rows all enter b; a wrong weight, sign or chain rule shows at once.
 static void surface_gradient_matches(void) {
     synth_truth t;
@@ -97,6 +98,10 @@ static void surface_gradient_matches(void) {
     float v[FIT_PARAMS_MAX];
     fitted(st, v);
     surface_cost_at(st, v, 1); // the stage begins at the fit: its point set and the probes' allowances
+    // The scan's noise is vertical (a height map), so the stage weights its residuals (fit_cost.c's
+    // ls_residual, eps well below 1): their chain rule is what the differences check below.
+    printf("  noise across / along the normal: eps %.3f\n", (double)st->ls_eps);
+    CHECK(st->ls_eps < 0.5f);
     v[FIT_H] *= 1.3f, v[FIT_W] *= 0.95f, v[FIT_TY] += 0.04f, v[FIT_TZ] -= 0.03f, v[FIT_RX] += 0.004f;
     v[FIT_C1Z] += 0.04f, v[FIT_C3Z] -= 0.06f;
     const uint8_t idx[FIT_PARAMS_MAX] = {FIT_TY, FIT_TZ, FIT_RX, FIT_RY, FIT_RZ, FIT_H, FIT_W, FIT_C1Z, FIT_C3Z};

@@ -5,20 +5,23 @@
 // - At noise 0.05 mm (calib_judge, the figures): scatter over the rms reported sigma within
 //   0.8-1.25, asserted on both scanners for h and w (the 1-D estimate before gave 1.6-1.7; one
 //   residual variance for every point gave the probe's w 0.80, its flanks carrying less of the
-//   vertical noise than the base: fit_cov.c's sandwich, now 0.98). Mean error within 3 standard
-//   errors or 0.1 %: met by the laser's w (+2.0 se), asserted there. NOT met, asserted at the present
-//   state so that a regression shows: h on both scanners (+0.38 % probe, +0.30 % laser, 9-13 se) and
-//   the probe's w (-0.16 %, -3.4 se). Two causes of h's: the template family's own misfit of a clean
-//   cosine (noise-free +0.23-0.27 %: tests/test_profile_bias.c's work), and the noise's part below.
+//   vertical noise than the base: fit_cov.c's sandwich, 0.96-0.99; the weighted residuals below keep
+//   probe h 0.87, w 0.96, laser h 1.04, w 1.01). Mean error within 3 standard errors or 0.1 %: met by
+//   w on both scanners (probe -1.2 se, was -3.4 before the weighted residuals; laser +2.3 se),
+//   asserted. NOT met, asserted at the present state so that a regression shows: h on both scanners
+//   (+0.33 % probe, +0.28 % laser, 9-12 se), which is now the template family's own misfit of a clean
+//   cosine (noise-free +0.23-0.27 %: tests/test_profile_bias.c's work).
 // - The noise's own part (calib_noise_run: each seed fitted noise-free and at 0.2 mm, so the family's
-//   misfit cancels in each pair), gate lines printed: orthogonal residuals read h high by it, growing
-//   with sigma^2 (noise along z: a flank's orthogonal distance sees cos^2 of its slope of the noise,
-//   so the least squares buys noise away by steepening). NOT met: probe h +0.99 % (8 se), laser h
-//   +0.43 % (4.7 se), asserted at the present state (1.2 %, 0.6 %) so that growth shows; w met on
-//   both (probe -0.14 %, laser +0.33 %: under 3 se), asserted. (A corrected score that took each
-//   point's expected noise square off the least squares brought the probe's to +0.38 %, but moved a
-//   17 %-noise scene's w by +12 % (test_fit_robust class7_noise) and a corpus case past its limit:
-//   not kept.)
+//   misfit cancels in each pair), gate lines printed, asserted on both scanners for h and w. Plain
+//   orthogonal residuals read h high by it, growing with sigma^2 (probe +0.99 %, 8 se; laser +0.43 %,
+//   4.7 se): noise along z reaches a flank's orthogonal distance by cos^2 of its slope, so the least
+//   squares bought noise away by steepening. fit_cost.c's weighted residual (the height above the
+//   profile over sqrt(1 + eps g'^2), eps the noise's across-to-along variance estimated from the scan)
+//   leaves probe h +0.29 % (2.5 se), w -0.24 % (1.5 se); laser h +0.17 % (1.9 se), w +0.51 % (2.4 se).
+//   Tried and not kept: a corrected score taking each point's expected noise square off (probe h
+//   +0.38 %, but a 17 %-noise scene's w +12 %, test_fit_robust class7_noise, and a corpus case past its
+//   limit); the orthogonal distance over sqrt(c^2 + eps (1 - c^2)) (Sampson's first order: probe h
+//   +0.55 %, laser +0.32 %, the curvature's second-order part of an orthogonal distance left).
 // The large set (100 seeds per set, noise 0.2 mm too) is `make bench` (tests/bench/bench_uncertainty.c),
 // which prints the same gate lines.
 #include "tests/check.h"         // RUN, CHECK
@@ -43,22 +46,22 @@ static void calibrated(synth_scanner scanner, const char *label, double grid, do
     else CHECK(v.w_bias_ok);
 }
 
-static void touch_probe_calibrated(void) { calibrated(SYNTH_SCANNER_CMM, "probe", 0.5, 0.0045, 0.002); }
-static void laser_calibrated(void) { calibrated(SYNTH_SCANNER_LASER, "laser", 0.3, 0.0035, 0.0); }
+static void touch_probe_calibrated(void) { calibrated(SYNTH_SCANNER_CMM, "probe", 0.5, 0.004, 0.0); }
+static void laser_calibrated(void) { calibrated(SYNTH_SCANNER_LASER, "laser", 0.3, 0.0032, 0.0); }
 
-// The noise's own part of the mean error at 0.2 mm, paired with the noise-free fits: |h's| within
-// h_rel of the truth (the present state), w's the figure.
-static void noise_unbiased(synth_scanner scanner, const char *label, double grid, double h_rel) {
+// The noise's own part of the mean error at 0.2 mm, paired with the noise-free fits: the issue's
+// figure (3 standard errors or 0.1 %) for h and w.
+static void noise_unbiased(synth_scanner scanner, const char *label, double grid) {
     calib_noise_part o = {0, 0.0, 0.0, 0.0, 0.0};
     CHECK(calib_noise_run(scanner, 0.2, grid, CALIB_N, &o) == 0);
     int h_ok = 0, w_ok = 0;
     calib_judge_noise(label, 0.2, &o, CALIB_H, CALIB_W, &h_ok, &w_ok);
-    CHECK(fabs(o.dh) <= h_rel * CALIB_H);
+    CHECK(h_ok);
     CHECK(w_ok);
 }
 
-static void touch_probe_noise_unbiased(void) { noise_unbiased(SYNTH_SCANNER_CMM, "probe", 0.5, 0.012); }
-static void laser_noise_unbiased(void) { noise_unbiased(SYNTH_SCANNER_LASER, "laser", 0.3, 0.006); }
+static void touch_probe_noise_unbiased(void) { noise_unbiased(SYNTH_SCANNER_CMM, "probe", 0.5); }
+static void laser_noise_unbiased(void) { noise_unbiased(SYNTH_SCANNER_LASER, "laser", 0.3); }
 
 // Student's t at 95 %: the table's values, the series within 2e-4 of the exact t from 10 degrees up,
 // and the normal 1.96 in the limit.
