@@ -18,6 +18,8 @@ typedef struct calib_stats {
                                    // (a wrong minimum) shows as sd >> MAD, a wrong sigma moves both
     double h_U95_cover, w_U95_cover; // share of fits whose |error| <= U95
     double ms;                     // mean fit time
+    double eps;                    // mean of the fits' noise shape (across / along the base normal,
+                                   // fit_footprint_noise_shape at the optimum)
 } calib_stats;
 
 #define CALIB_H 2.0
@@ -74,7 +76,7 @@ static int calib_fit_error(synth_scanner scanner, double noise, double grid, int
 
 // Fits n (<= CALIB_N_MAX) seeded scans; returns 0, or -1 when a scan could not be made.
 static int calib_run(synth_scanner scanner, double noise, double grid, int n, calib_stats *o) {
-    double sh = 0, sw = 0, sh2 = 0, sw2 = 0, vh = 0, vw = 0, ms = 0;
+    double sh = 0, sw = 0, sh2 = 0, sw2 = 0, vh = 0, vw = 0, ms = 0, eps = 0;
     int cov_h = 0, cov_w = 0, m = 0, failed = 0;
     static double eh[CALIB_N_MAX], ew[CALIB_N_MAX];
     if (n > CALIB_N_MAX) return -1;
@@ -92,6 +94,7 @@ static int calib_run(synth_scanner scanner, double noise, double grid, int n, ca
         vh += (double)r.h_sigma * r.h_sigma, vw += (double)r.w_sigma * r.w_sigma;
         cov_h += fabs(e.dh) <= r.h_U95, cov_w += fabs(e.dw) <= r.w_U95;
         ms += r.elapsed_us / 1000.0;
+        eps += fh_state.ls_eps; // the fit's last estimate, the covariance's
         m++;
     }
     o->n = m, o->failed = failed;
@@ -104,6 +107,7 @@ static int calib_run(synth_scanner scanner, double noise, double grid, int n, ca
     o->h_ratio_mad = calib_mad(eh, m) / sqrt(vh / m), o->w_ratio_mad = calib_mad(ew, m) / sqrt(vw / m);
     o->h_U95_cover = (double)cov_h / m, o->w_U95_cover = (double)cov_w / m;
     o->ms = ms / m;
+    o->eps = eps / m;
     return 0;
 }
 
@@ -187,9 +191,9 @@ static void calib_judge_noise(const char *label, double noise, const calib_noise
 
 static void calib_print(const char *label, double noise, const calib_stats *o) {
     printf("  %-6s noise %.2f: n %3d (failed %d)  h: bias %+.5f mm (%+5.2f se) scatter/sigma %.2f (robust %.2f) U95 covers %3.0f%%"
-           "  w: bias %+.5f mm (%+5.2f se) scatter/sigma %.2f (robust %.2f) U95 covers %3.0f%%  %.1f ms/fit\n",
+           "  w: bias %+.5f mm (%+5.2f se) scatter/sigma %.2f (robust %.2f) U95 covers %3.0f%%  noise shape %.2f  %.1f ms/fit\n",
            label, noise, o->n, o->failed, o->h_bias, o->h_bias_se, o->h_ratio, o->h_ratio_mad, 100 * o->h_U95_cover,
-           o->w_bias, o->w_bias_se, o->w_ratio, o->w_ratio_mad, 100 * o->w_U95_cover, o->ms);
+           o->w_bias, o->w_bias_se, o->w_ratio, o->w_ratio_mad, 100 * o->w_U95_cover, o->eps, o->ms);
 }
 
 #endif

@@ -5,23 +5,28 @@
 // - At noise 0.05 mm (calib_judge, the figures): scatter over the rms reported sigma within
 //   0.8-1.25, asserted on both scanners for h and w (the 1-D estimate before gave 1.6-1.7; one
 //   residual variance for every point gave the probe's w 0.80, its flanks carrying less of the
-//   vertical noise than the base: fit_cov.c's sandwich, 0.96-0.99; the weighted residuals below keep
+//   vertical noise than the base: fit_cov.c's sandwich, 0.96-0.99; with the weighted residuals below
 //   probe h 0.87, w 0.96, laser h 1.04, w 1.01). Mean error within 3 standard errors or 0.1 %: met by
-//   w on both scanners (probe -1.2 se, was -3.4 before the weighted residuals; laser +2.3 se),
+//   w on both scanners (probe -1.2 se, -3.3 with plain orthogonal residuals; laser +2.3 se),
 //   asserted. NOT met, asserted at the present state so that a regression shows: h on both scanners
-//   (+0.33 % probe, +0.28 % laser, 9-12 se), which is now the template family's own misfit of a clean
-//   cosine (noise-free +0.23-0.27 %: tests/test_profile_bias.c's work).
+//   (+0.33 % probe, +0.28 % laser, 9-12 se), now the template family's own misfit of a clean cosine
+//   (noise-free +0.23-0.27 %: tests/test_profile_bias.c's work). The fits' noise shape (eps, below)
+//   is asserted where the scanners' noise puts it.
 // - The noise's own part (calib_noise_run: each seed fitted noise-free and at 0.2 mm, so the family's
 //   misfit cancels in each pair), gate lines printed, asserted on both scanners for h and w. Plain
 //   orthogonal residuals read h high by it, growing with sigma^2 (probe +0.99 %, 8 se; laser +0.43 %,
 //   4.7 se): noise along z reaches a flank's orthogonal distance by cos^2 of its slope, so the least
-//   squares bought noise away by steepening. fit_cost.c's weighted residual (the height above the
+//   squares bought noise away by steepening. fit_cost.c's weighted residual (the height over the
 //   profile over sqrt(1 + eps g'^2), eps the noise's across-to-along variance estimated from the scan)
-//   leaves probe h +0.29 % (2.5 se), w -0.24 % (1.5 se); laser h +0.17 % (1.9 se), w +0.51 % (2.4 se).
+//   leaves probe h +0.29 % (2.5 se), w -0.24 % (1.5 se); laser h +0.17 % (1.9 se), w +0.51 % (2.4 se;
+//   +0.32 % with orthogonal residuals: the laser's noise, along the camera ray, differs between the
+//   lit flanks, which one eps does not describe).
 //   Tried and not kept: a corrected score taking each point's expected noise square off (probe h
 //   +0.38 %, but a 17 %-noise scene's w +12 %, test_fit_robust class7_noise, and a corpus case past its
-//   limit); the orthogonal distance over sqrt(c^2 + eps (1 - c^2)) (Sampson's first order: probe h
-//   +0.55 %, laser +0.32 %, the curvature's second-order part of an orthogonal distance left).
+//   limit); Sampson's d / sqrt(c^2 + eps (1 - c^2)) (probe h +0.55 %, laser +0.32 %: an orthogonal
+//   distance's second-order curvature part left); the distance in the noise's metric (across scaled
+//   by 1 / sqrt(eps); figures as now and 6 % fewer instructions on the corpus's slowest case, but its
+//   yaw derivative missed test_fit_objective's differences by 8-15 %, not understood in time).
 // The large set (100 seeds per set, noise 0.2 mm too) is `make bench` (tests/bench/bench_uncertainty.c),
 // which prints the same gate lines.
 #include "tests/check.h"         // RUN, CHECK
@@ -31,13 +36,20 @@
 #define CALIB_N 50
 
 // h_rel, w_rel: the present bound on |mean error| / truth where the bias figure is not met yet
-// (0: the figure itself is asserted).
-static void calibrated(synth_scanner scanner, const char *label, double grid, double h_rel, double w_rel) {
+// (0: the figure itself is asserted). eps_lo, eps_hi: where the fits' mean noise shape (the noise's
+// variance across the base normal over along it, which weights the residuals) must lie for the
+// scanner's known noise: the probe's is vertical (0, floored at 0.02); the laser's is along the camera
+// ray, 40 deg above the table, all round it: across a ridge cos^2 40 / 2 of the variance, along the
+// normal sin^2 40, 0.71 on an open base, less where a flank hides the part of the turn that would see
+// it across (measured 0.61; the probe 0.07).
+static void calibrated(synth_scanner scanner, const char *label, double grid, double h_rel, double w_rel, double eps_lo,
+                       double eps_hi) {
     calib_stats o;
     CHECK(calib_run(scanner, 0.05, grid, CALIB_N, &o) == 0);
     calib_print(label, 0.05, &o);
     calib_verdict v = calib_judge(label, 0.05, &o, CALIB_H, CALIB_W);
     CHECK(o.failed == 0 && o.n == CALIB_N);
+    CHECK(o.eps >= eps_lo && o.eps <= eps_hi);
     CHECK(v.h_ratio_ok);
     CHECK(v.w_ratio_ok);
     if (h_rel > 0.0) CHECK(fabs(o.h_bias) <= h_rel * CALIB_H);
@@ -46,8 +58,8 @@ static void calibrated(synth_scanner scanner, const char *label, double grid, do
     else CHECK(v.w_bias_ok);
 }
 
-static void touch_probe_calibrated(void) { calibrated(SYNTH_SCANNER_CMM, "probe", 0.5, 0.004, 0.0); }
-static void laser_calibrated(void) { calibrated(SYNTH_SCANNER_LASER, "laser", 0.3, 0.0032, 0.0); }
+static void touch_probe_calibrated(void) { calibrated(SYNTH_SCANNER_CMM, "probe", 0.5, 0.004, 0.0, 0.02, 0.15); }
+static void laser_calibrated(void) { calibrated(SYNTH_SCANNER_LASER, "laser", 0.3, 0.0032, 0.0, 0.45, 0.9); }
 
 // The noise's own part of the mean error at 0.2 mm, paired with the noise-free fits: the issue's
 // figure (3 standard errors or 0.1 %) for h and w.
