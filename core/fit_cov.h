@@ -18,8 +18,10 @@ typedef struct fit_uncertainty {
 // at its optimum v (pose moves 0, the fitted intrinsic values): the covariance over the free
 // parameters the last stage moved (with their correlations), the residual sandwich (J^T J)^-1 (sum
 // r_i^2 J_i J_i^T) (J^T J)^-1 (s^2 (J^T J)^-1 when it has too few residuals), over the effective point
-// count, propagated through the gradient of the measure. One normal-equation pass (counted as an
-// evaluation), one residual pass and the sandwich's pass (fit_footprint_noise_rows). Undetermined (no more residuals than free
+// count, propagated through the gradient of the measure; the residuals are the fit's (weighted by the
+// noise's shape, estimated again at v: fit_footprint_noise_shape, which leaves st->ls_eps set). One
+// noise-shape pass, one normal-equation pass (counted as an evaluation), one residual pass and the
+// sandwich's pass (fit_footprint_noise_rows). Undetermined (no more residuals than free
 // parameters, all of them zero, or h or w not fixed by the data, e.g. locked): that one reports sigma
 // = |hm| (|wm|) and U95 = 2 sigma; correlated residuals only lower dof (raise k), however far;
 // determined says whether h's came from the data.
