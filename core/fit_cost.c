@@ -99,6 +99,7 @@ void fit_profile_init(fit_state *st) {
     st->tkey_valid[0] = false;
     st->unit_n = 0;
     st->ps.valid = st->ps_dh.valid = st->ps_dw.valid = st->ps_ds.valid = st->ps_s0.valid = false;
+    st->direct_valid = false;
     // A fixed valid shape: the sampler cannot refuse it (unit_n = 0 would make every residual |z|).
     if (ridge_sample(&s, FIT_SURFACE_M, t) != CORE_OK || t->prof_n < 2u) return;
     uint32_t n = 0;
@@ -112,27 +113,29 @@ void fit_profile_init(fit_state *st) {
 // the ball-centre envelope, or that moved down by r), with its segment vectors, inverse squared
 // lengths and the cell table (cached: nothing to do when pf already holds (h, w)).
 // A fuller bump (s > 0, or direct) is sampled straight from its control points at FIT_DIRECT_N
-// uniform curve parameters (cheap: no template sample), then scaled the same way.
-#define FIT_DIRECT_PER_SPAN 16u
-#define FIT_DIRECT_N (FIT_DIRECT_PER_SPAN * (RIDGE_PROFILE_CPS - 3u) + 1u)
-_Static_assert(FIT_DIRECT_N <= RIDGE_PROFILE_SAMPLES_MAX, "direct profile samples over capacity");
-static uint32_t unit_direct(float s, float h, float w, float *y, float *z) {
-    float cy[RIDGE_PROFILE_CPS], cz[RIDGE_PROFILE_CPS];
-    ridge_profile_controls_full(1.0f, 1.0f, ridge_a_over_w_min(s), s, cy, cz);
-    for (uint32_t j = 0; j < FIT_DIRECT_N; j++) {
-        float N[SPLINE_ORDER];
-        uint32_t f = spline_basis(RIDGE_PROFILE_CPS, (float)j / (float)(FIT_DIRECT_N - 1u), N, 0);
-        float uy = N[0] * cy[f] + N[1] * cy[f + 1u] + N[2] * cy[f + 2u] + N[3] * cy[f + 3u];
-        float uz = N[0] * cz[f] + N[1] * cz[f + 1u] + N[2] * cz[f + 2u] + N[3] * cz[f + 3u];
-        y[j] = w * uy, z[j] = h * uz;
+// uniform curve parameters (cheap: no template sample; the unit bump of the last s is kept in
+// st->direct_y / direct_z), then scaled the same way.
+static uint32_t unit_direct(fit_state *st, float s, float h, float w, float *y, float *z) {
+    if (!st->direct_valid || st->direct_s != s) {
+        float cy[RIDGE_PROFILE_CPS], cz[RIDGE_PROFILE_CPS];
+        ridge_profile_controls_full(1.0f, 1.0f, ridge_a_over_w_min(s), s, cy, cz);
+        for (uint32_t j = 0; j < FIT_DIRECT_N; j++) {
+            float N[SPLINE_ORDER];
+            uint32_t f = spline_basis(RIDGE_PROFILE_CPS, (float)j / (float)(FIT_DIRECT_N - 1u), N, 0);
+            st->direct_y[j] = N[0] * cy[f] + N[1] * cy[f + 1u] + N[2] * cy[f + 2u] + N[3] * cy[f + 3u];
+            st->direct_z[j] = N[0] * cz[f] + N[1] * cz[f + 1u] + N[2] * cz[f + 2u] + N[3] * cz[f + 3u];
+        }
+        st->direct_s = s;
+        st->direct_valid = true;
     }
+    for (uint32_t j = 0; j < FIT_DIRECT_N; j++) y[j] = w * st->direct_y[j], z[j] = h * st->direct_z[j];
     return FIT_DIRECT_N;
 }
 
-static void profile_build(const fit_state *st, fit_profile *pf, float h, float w, float s, bool direct) {
+static void profile_build(fit_state *st, fit_profile *pf, float h, float w, float s, bool direct) {
     if (pf->valid && pf->h == h && pf->w == w && pf->s == s && pf->direct == direct) return;
     uint32_t n = st->unit_n;
-    if (s != 0.0f || direct) n = unit_direct(s, h, w, pf->y, pf->z);
+    if (s != 0.0f || direct) n = unit_direct(st, s, h, w, pf->y, pf->z);
     else
         for (uint32_t k = 0; k < n; k++) pf->y[k] = w * st->unit_y[k], pf->z[k] = h * st->unit_z[k];
     if (st->cfg.probe != RIDGE_PROBE_SURFACE && st->cfg.tip_r > 0.0f && n >= 2u) {
@@ -183,45 +186,62 @@ static inline float segment_d2(const fit_profile *pf, uint32_t k, float y, float
     return dy * dy + dz * dz;
 }
 
+// The segment of *pf under y (inside the polyline's span): fit_profile_segment, inlined here for the
+// footprint loops.
+static inline uint32_t profile_segment(const fit_profile *pf, float y) {
+    uint32_t n = pf->n;
+    float cf = (y - pf->lut_y0) * pf->lut_inv;
+    uint32_t c = cf > 0.0f ? (cf < (float)(RIDGE_PROFILE_SAMPLES_MAX - 1u) ? (uint32_t)cf : RIDGE_PROFILE_SAMPLES_MAX - 1u) : 0u;
+    uint32_t k = pf->lut[c];
+    for (uint32_t s = 0; s < n && k > 0u && pf->y[k] > y; s++) k--;        // rounding of the cell
+    for (uint32_t s = 0; s < n && k + 2u < n && pf->y[k + 1u] <= y; s++) k++; // y[k] <= y < y[k + 1]
+    return k;
+}
+
+// Where profile_nearest found the nearest point: a segment index (below n - 1), or one of these.
+#define PROFILE_NEAR_CAP UINT32_MAX         // nothing below the cap
+#define PROFILE_NEAR_LO (UINT32_MAX - 1u)   // the flat continuation left of the polyline, at z[0]
+#define PROFILE_NEAR_HI (UINT32_MAX - 2u)   // the flat continuation right of it, at z[n - 1]
+
 // Orthogonal distance in the local (y, z) plane from (y, z) to the profile polyline *pf (flat
 // continuation beyond its ends), at most cap: the segment under y (from the cell table), then a walk
 // outwards on both sides that stops once a segment's nearer end is farther across than the best
 // distance so far (or the cap): exact below the cap, usually a few segments (none over the flat base).
-// Bounded by n.
-// *near_y, *near_z: the nearest point (when the distance is below the cap).
-static inline float profile_nearest(const fit_profile *pf, float y, float z, float cap, float *near_y, float *near_z) {
+// Bounded by n. *where: the nearest point's place, for profile_near_point (most callers need the
+// distance alone, so the point itself is not computed here).
+static inline float profile_nearest(const fit_profile *pf, float y, float z, float cap, uint32_t *where) {
     uint32_t n = pf->n;
     const float *py = pf->y, *pz = pf->z;
-    *near_y = y, *near_z = 0.0f;
+    *where = PROFILE_NEAR_CAP;
     if (n < 2u) return fm_minf(fm_absf(z), cap);
     // Over a flat end and nearer to it than to the rest (which lies beyond flat_lo / flat_hi across):
     // the distance to the flat line, with no search (most of the footprint is base).
     if (y <= pf->flat_lo) {
         float d = fm_absf(z - pz[0]);
         if (pf->flat_lo - y >= d) {
-            *near_z = pz[0];
+            *where = PROFILE_NEAR_LO;
             return fm_minf(d, cap);
         }
     } else if (y >= pf->flat_hi) {
         float d = fm_absf(z - pz[n - 1u]);
         if (y - pf->flat_hi >= d) {
-            *near_z = pz[n - 1u];
+            *where = PROFILE_NEAR_HI;
             return fm_minf(d, cap);
         }
     }
     float best2 = cap * cap;
-    uint32_t kb = UINT32_MAX;  // nearest segment (UINT32_MAX: an end's flat continuation or the cap)
+    uint32_t kb = PROFILE_NEAR_CAP;
     uint32_t right, left; // first segment to try on each side (left: UINT32_MAX for none)
     if (y <= py[0]) {
         float d2 = (z - pz[0]) * (z - pz[0]);
-        if (d2 < best2) best2 = d2, *near_z = pz[0];
+        if (d2 < best2) best2 = d2, kb = PROFILE_NEAR_LO;
         right = 0u, left = UINT32_MAX;
     } else if (y >= py[n - 1u]) {
         float d2 = (z - pz[n - 1u]) * (z - pz[n - 1u]);
-        if (d2 < best2) best2 = d2, *near_z = pz[n - 1u];
+        if (d2 < best2) best2 = d2, kb = PROFILE_NEAR_HI;
         right = n, left = n - 2u;
     } else {
-        uint32_t lo = fit_profile_segment(pf, y);
+        uint32_t lo = profile_segment(pf, y);
         float d2 = segment_d2(pf, lo, y, z);
         if (d2 < best2) best2 = d2, kb = lo;
         right = lo + 1u, left = lo > 0u ? lo - 1u : UINT32_MAX;
@@ -239,17 +259,26 @@ static inline float profile_nearest(const fit_profile *pf, float y, float z, flo
         if (d2 < best2) best2 = d2, kb = j;
         if (j == 0u) break;
     }
-    if (kb != UINT32_MAX) {
-        float qy = y - py[kb], qz = z - pz[kb];
-        float f = fm_clampf((qy * pf->ey[kb] + qz * pf->ez[kb]) * pf->il2[kb], 0.0f, 1.0f);
-        *near_y = py[kb] + f * pf->ey[kb], *near_z = pz[kb] + f * pf->ez[kb];
-    }
+    *where = kb;
     return fm_sqrtf(best2);
 }
 
+// The nearest point (*near_y, *near_z) of profile_nearest's answer `where` for (y, z): (y, 0) when it
+// found nothing below the cap.
+static void profile_near_point(const fit_profile *pf, uint32_t where, float y, float z, float *near_y, float *near_z) {
+    *near_y = y, *near_z = 0.0f;
+    if (where == PROFILE_NEAR_LO) *near_z = pf->z[0];
+    else if (where == PROFILE_NEAR_HI) *near_z = pf->z[pf->n - 1u];
+    else if (where != PROFILE_NEAR_CAP) {
+        float qy = y - pf->y[where], qz = z - pf->z[where];
+        float f = fm_clampf((qy * pf->ey[where] + qz * pf->ez[where]) * pf->il2[where], 0.0f, 1.0f);
+        *near_y = pf->y[where] + f * pf->ey[where], *near_z = pf->z[where] + f * pf->ez[where];
+    }
+}
+
 static inline float profile_distance(const fit_state *st, float y, float z, float cap) {
-    float ny, nz;
-    return profile_nearest(&st->ps, y, z, cap, &ny, &nz);
+    uint32_t where;
+    return profile_nearest(&st->ps, y, z, cap, &where);
 }
 
 // The template's footprint in its bent local frame, shared by every footprint loop so they select the
@@ -633,8 +662,10 @@ static core_err normal_eq_pass(fit_state *st, const float v[FIT_PARAMS_MAX], uin
         float zl = hs * lz;
         if (zl > foot_lo && zl < foot_hi && fm_absf(ly) < foot_y) continue;
         rows++;
-        float cy, cz, d = profile_nearest(&st->ps, ly, lz, lim, &cy, &cz);
+        uint32_t where;
+        float cy, cz, d = profile_nearest(&st->ps, ly, lz, lim, &where);
         if (!(d < lim) || !(d > 0.0f)) continue; // capped (constant) or on the profile (no direction)
+        profile_near_point(&st->ps, where, ly, lz, &cy, &cz);
         float wt = d <= cap ? 1.0f : cap / d;    // the surface stages' Huber loss: its IRLS weight
         float gy = (ly - cy) / d, gz = (lz - cz) / d;
         float w1d = (2.0f * l[0] - half_len) / L2, w3d = (2.0f * l[0] + half_len) / L2;
@@ -650,12 +681,11 @@ static core_err normal_eq_pass(fit_state *st, const float v[FIT_PARAMS_MAX], uin
                 J[k] = gyk * (dl[1] - ycd * dl[0]) + gz * (dl[2] - zcd * dl[0]);
             } else if (p == FIT_H || p == FIT_W) {
                 const fit_profile *pf = p == FIT_H ? &st->ps_dh : &st->ps_dw;
-                float ny, nz;
-                J[k] = (profile_nearest(pf, ly, lz, lim, &ny, &nz) - d) / (p == FIT_H ? dh : dw);
+                uint32_t wh;
+                J[k] = (profile_nearest(pf, ly, lz, lim, &wh) - d) / (p == FIT_H ? dh : dw);
             } else if (p == FIT_S) {
-                float ny, nz;
-                J[k] = (profile_nearest(&st->ps_ds, ly, lz, lim, &ny, &nz) -
-                        profile_nearest(&st->ps_s0, ly, lz, lim, &ny, &nz)) / ds;
+                uint32_t wh;
+                J[k] = (profile_nearest(&st->ps_ds, ly, lz, lim, &wh) - profile_nearest(&st->ps_s0, ly, lz, lim, &wh)) / ds;
             } else if (p == FIT_C1Y) {
                 J[k] = -gyk * w1;
             } else if (p == FIT_C1Z) {
@@ -703,15 +733,7 @@ core_err fit_footprint_noise_rows(fit_state *st, const float v[FIT_PARAMS_MAX], 
     return normal_eq_pass(st, v, np, idx, A, b, u, acc);
 }
 
-uint32_t fit_profile_segment(const fit_profile *pf, float y) {
-    uint32_t n = pf->n;
-    float cf = (y - pf->lut_y0) * pf->lut_inv;
-    uint32_t c = cf > 0.0f ? (cf < (float)(RIDGE_PROFILE_SAMPLES_MAX - 1u) ? (uint32_t)cf : RIDGE_PROFILE_SAMPLES_MAX - 1u) : 0u;
-    uint32_t k = pf->lut[c];
-    for (uint32_t s = 0; s < n && k > 0u && pf->y[k] > y; s++) k--;        // rounding of the cell
-    for (uint32_t s = 0; s < n && k + 2u < n && pf->y[k + 1u] <= y; s++) k++; // y[k] <= y < y[k + 1]
-    return k;
-}
+uint32_t fit_profile_segment(const fit_profile *pf, float y) { return profile_segment(pf, y); }
 
 // Height of the profile polyline *pf at y (flat continuation beyond its ends): the profile is a graph
 // over y, so a point lies above it (outside the ridge) exactly when its z exceeds this.
@@ -720,7 +742,7 @@ float fit_profile_height_at(const fit_profile *pf, float y) {
     if (n < 2u) return 0.0f;
     if (y <= pf->y[0]) return pf->z[0];
     if (y >= pf->y[n - 1u]) return pf->z[n - 1u];
-    uint32_t k = fit_profile_segment(pf, y);
+    uint32_t k = profile_segment(pf, y);
     float ey = pf->ey[k];
     return ey > 0.0f ? pf->z[k] + (y - pf->y[k]) / ey * pf->ez[k] : pf->z[k];
 }

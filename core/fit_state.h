@@ -111,6 +111,11 @@ typedef struct fit_profile {
     uint16_t lut[RIDGE_PROFILE_SAMPLES_MAX]; // last vertex at or left of each cell's start
 } fit_profile;
 _Static_assert(RIDGE_PROFILE_SAMPLES_MAX <= 65535u, "fit_profile.lut holds vertex indices in 16 bits");
+// A fuller bump (s != 0, or direct) is sampled straight from its control points at FIT_DIRECT_N
+// uniform curve parameters (fit_cost.c).
+#define FIT_DIRECT_PER_SPAN 16u
+#define FIT_DIRECT_N (FIT_DIRECT_PER_SPAN * (RIDGE_PROFILE_CPS - 3u) + 1u)
+_Static_assert(FIT_DIRECT_N <= RIDGE_PROFILE_SAMPLES_MAX, "direct profile samples over capacity");
 
 // Evidence that the footprint holds a ridge (fit_result.c's no-ridge decision).
 typedef struct fit_evidence {
@@ -180,6 +185,11 @@ typedef struct fit_state {
     // derivatives (fit_footprint_normal_eq).
     uint32_t unit_n;
     float unit_y[RIDGE_PROFILE_SAMPLES_MAX], unit_z[RIDGE_PROFILE_SAMPLES_MAX];
+    // The direct sampler's unit bump (h = w = 1) of fullness direct_s, the last it sampled: a search
+    // step of h or w (most of them) rescales it instead of evaluating the spline again.
+    bool direct_valid;
+    float direct_s;
+    float direct_y[FIT_DIRECT_N], direct_z[FIT_DIRECT_N];
     // ps_ds at s + ds (or s - ds near 1) and ps_s0 at s itself by the direct sampler, for the fullness
     // derivative (at s == 0 the unit bump and the direct sampler differ by their discretisation).
     fit_profile ps, ps_dh, ps_dw, ps_ds, ps_s0;
