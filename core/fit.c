@@ -137,6 +137,7 @@ core_err fit_begin(fit_state *st, const fit_config *cfg, const bins *scan) {
     st->tkey_valid[0] = st->tkey_valid[1] = false;
     st->guard_weight = 0.0f;
     st->fp_valid = false;
+    st->ls_list = false;
     st->stage_surface = false;
     st->run = st->stage = 0;
     st->best_run = 0;

@@ -335,23 +335,36 @@ static inline bool footprint_local(const footprint_frame *f, const pose *ps, con
 // moves made each trial step's cost jump, by far more than a noise-free fit's whole residual sum, so
 // the Levenberg-Marquardt steps were refused and the fit stopped short of its minimum. A point beyond
 // the current template's ends keeps its cross-section distance, so sliding off still costs.
+// The first evaluation lists those points (st->ls_idx): while the footprint list is not gathered
+// again, a loop visits the listed points alone, with no second transform per point to test them
+// against the first template, and the same points in the same order as the test would pass.
 typedef struct ls_select {
-    bool fixed;
+    bool fixed, listed;
     footprint_frame f0;
     const pose *ps0;
+    const uint32_t *idx; // the points to visit: idx[0], idx[stride], ... below n
+    uint32_t n, stride;
 } ls_select;
 
-static void ls_select_of(const fit_state *st, ls_select *sel) {
+// The selection of a footprint loop at the given stride (after the footprint list is up to date).
+static void ls_select_of(const fit_state *st, uint32_t stride, ls_select *sel) {
+    if (stride == 0u) stride = 1u;
     sel->fixed = st->stage_surface && st->ls_ref != 0u;
-    if (sel->fixed) footprint_frame_of(st->ls_v, &sel->f0);
+    sel->listed = sel->fixed && st->ls_list && st->ls_stride == stride;
+    if (sel->fixed && !sel->listed) footprint_frame_of(st->ls_v, &sel->f0);
     sel->ps0 = &st->ls_pose;
+    sel->idx = sel->listed ? st->ls_idx : st->fp_idx;
+    sel->n = sel->listed ? st->ls_ref : st->fp_n;
+    sel->stride = sel->listed ? 1u : stride;
 }
 
 static inline bool ls_local(const ls_select *sel, const footprint_frame *f, const pose *ps, const bins *b, uint32_t i,
                             float l[3], float *ly, float *lz) {
     if (!sel->fixed) return footprint_local(f, ps, b, i, l, ly, lz);
-    float l0[3], y0, z0;
-    if (!footprint_local(&sel->f0, sel->ps0, b, i, l0, &y0, &z0)) return false;
+    if (!sel->listed) {
+        float l0[3], y0, z0;
+        if (!footprint_local(&sel->f0, sel->ps0, b, i, l0, &y0, &z0)) return false;
+    }
     (void)footprint_place(f, ps, b, i, l, ly, lz);
     return true;
 }
@@ -401,6 +414,7 @@ static void footprint_gather(fit_state *st, const pose *ps, const float v[FIT_PA
         if (pass == 1u) st->fp_n = n;
     }
     st->fp_owned = owned;
+    st->ls_list = false; // the surface stage's list may hold points this one has not: its test again
     st->fp_pose = *ps;
     st->fp_len = v[FIT_LEN], st->fp_a = v[FIT_A];
     st->fp_margin = margin;
@@ -436,17 +450,18 @@ static float footprint_term(fit_state *st, const pose *ps, const float v[FIT_PAR
     const bins *b = st->scan;
     footprint_frame f;
     footprint_frame_of(v, &f);
-    uint32_t stride = st->sub_n / (nsub ? nsub : 1u);
-    if (stride == 0u) stride = 1u;
     float sum = 0.0f;
     uint32_t count = 0, under = 0;
     const bool surface_ls = squared && st->stage_surface;
+    const bool record = surface_ls && st->ls_ref == 0u; // the stage's first evaluation lists its points
     ls_select sel;
-    ls_select_of(st, &sel);
-    sel.fixed = sel.fixed && surface_ls;
-    for (uint32_t j = 0; j < st->fp_n; j += stride) {
+    ls_select_of(st, st->sub_n / (nsub ? nsub : 1u), &sel);
+    if (!surface_ls) sel.fixed = sel.listed = false, sel.idx = st->fp_idx, sel.n = st->fp_n;
+    for (uint32_t j = 0; j < sel.n; j += sel.stride) {
         float l[3], ly, lz;
-        if (!ls_local(&sel, &f, ps, b, st->fp_idx[j], l, &ly, &lz)) continue;
+        uint32_t i = sel.idx[j];
+        if (!ls_local(&sel, &f, ps, b, i, l, &ly, &lz)) continue;
+        if (record) st->ls_idx[under] = i; // under < fp_n <= FIT_FOOTPRINT_MAX <= FIT_SUBSET_MAX
         under++;
         float zl = hs * lz;
         if (zl > foot_lo && zl < foot_hi && fm_absf(ly) < foot_y) continue;
@@ -462,10 +477,11 @@ static float footprint_term(fit_state *st, const pose *ps, const float v[FIT_PAR
         // covers scan there): the band's edges move with h and the pose, and counting its points as
         // lost outliers made every step that moves a few points across an edge cost cap^2 each,
         // far above a noise-free fit's whole residual sum, so the least squares stopped short.
-        if (st->ls_ref == 0u) {
+        if (record) {
             st->ls_ref = under;
             st->ls_pose = *ps;
             for (uint32_t p = 0; p < FIT_PARAMS_MAX; p++) st->ls_v[p] = v[p];
+            st->ls_list = true, st->ls_stride = sel.stride;
         }
         uint32_t lost = under < st->ls_ref ? st->ls_ref - under : 0u;
         if (lost) return (sum + cap * cap * (float)lost) / (float)(count + lost);
@@ -649,14 +665,12 @@ static core_err normal_eq_pass(fit_state *st, const float v[FIT_PARAMS_MAX], uin
     footprint_frame f;
     footprint_frame_of(v, &f);
     float half_len = f.half_len, L2 = f.L2;
-    uint32_t stride = st->sub_n / (st->stage_sub ? st->stage_sub : 1u);
-    if (stride == 0u) stride = 1u;
     ls_select sel;
-    ls_select_of(st, &sel);
+    ls_select_of(st, st->sub_n / (st->stage_sub ? st->stage_sub : 1u), &sel);
     uint32_t rows = 0; // the scan side's points in the least squares (capped ones too: they count in its mean)
-    for (uint32_t j = 0; j < st->fp_n; j += stride) {
+    for (uint32_t j = 0; j < sel.n; j += sel.stride) {
         float l[3], ly, lz;
-        if (!ls_local(&sel, &f, &ps, bn, st->fp_idx[j], l, &ly, &lz)) continue;
+        if (!ls_local(&sel, &f, &ps, bn, sel.idx[j], l, &ly, &lz)) continue;
         // Bend weights at l[0], for the Jacobian only.
         float w1 = l[0] * (l[0] - half_len) / L2, w3 = l[0] * (l[0] + half_len) / L2;
         float zl = hs * lz;

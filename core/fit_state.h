@@ -167,7 +167,12 @@ typedef struct fit_state {
     float sub_h[FIT_SUBSET_MAX];   // initialisation scratch: heights above the base
     float sub_u[FIT_SUBSET_MAX];   // initialisation scratch: in-plane coordinates
     float sub_v[FIT_SUBSET_MAX];
-    float sub_c[FIT_SUBSET_MAX];   // initialisation scratch: keep flags, quadric weights, raster cells
+    // The initialisation's scratch sub_c is dead once the stages run: its storage holds the surface
+    // stage's point list ls_idx then (FIT_FOOTPRINT_MAX <= FIT_SUBSET_MAX entries, config.h).
+    union {
+        float sub_c[FIT_SUBSET_MAX]; // initialisation scratch: keep flags, quadric weights, raster cells
+        uint32_t ls_idx[FIT_SUBSET_MAX];
+    };
 
     // Footprint list: subset points near the template at fp_pose (fit_cost.c), re-gathered when the
     // template moves by more than half the margin.
@@ -227,6 +232,10 @@ typedef struct fit_state {
     // (fit_cost.c), so the point set stays fixed while the stage moves the template.
     pose ls_pose;
     float ls_v[FIT_PARAMS_MAX];
+    // Those points in footprint-list order, ls_idx[0..ls_ref) (taken at stride ls_stride), while ls_list:
+    // until the footprint list is gathered again (fit_cost.c).
+    bool ls_list;
+    uint32_t ls_stride;
     fit_minimiser mn;
     pose ref;                    // reference pose of the current stage (moves are relative to it)
     float h_sign, h_min_abs;
