@@ -97,18 +97,23 @@ static bool trial_plane(const fit_state *st, uint32_t *seed, float p0[3], float 
 }
 
 // The FIT_LQS_QUANTILE quantile of the squared heights above the plane (p0, nn) of every stride-th
-// subset point (wx as scratch).
-static float quantile_of_squares(fit_state *st, const float p0[3], const float nn[3], uint32_t stride) {
+// subset point (wx as scratch), or `bound` itself when that quantile is not below it. The callers
+// keep only a quantile below their best so far: counting the squares below it tells, and most trials
+// then need no selection (the quantile, index kth, is below bound exactly when more than kth are).
+static float quantile_of_squares(fit_state *st, const float p0[3], const float nn[3], uint32_t stride, float bound) {
     const bins *b = st->scan;
     float *r2 = st->wx; // scratch (no template during the initialisation)
-    uint32_t k = 0;
+    uint32_t k = 0, below = 0;
     for (uint32_t j = 0; j < st->sub_n; j += stride) {
         uint32_t i = st->sub_idx[j];
         float q[3] = {b->x[i] - p0[0], b->y[i] - p0[1], b->z[i] - p0[2]};
         float d = vec3_dot(q, nn);
         r2[k++] = d * d;
+        below += d * d < bound ? 1u : 0u;
     }
-    return select_nth(r2, k, (uint32_t)(FIT_LQS_QUANTILE * (float)k));
+    uint32_t kth = (uint32_t)(FIT_LQS_QUANTILE * (float)k);
+    if (below <= kth) return bound;
+    return select_nth(r2, k, kth);
 }
 
 // The frame of the plane with unit normal n at offset off (n . p = off): plane_u made orthogonal to n,
@@ -138,7 +143,7 @@ void base_lqs_trials(fit_state *st, fit_lqs *s, uint32_t trials) {
     for (uint32_t t = 0; t < trials; t++) {
         float p0[3], nn[3];
         if (!trial_plane(st, &s->seed, p0, nn)) continue;
-        float q = quantile_of_squares(st, p0, nn, stride);
+        float q = quantile_of_squares(st, p0, nn, stride, s->best);
         if (!(q < s->best)) continue;
         s->best = q;
         for (uint32_t k = 0; k < 3u; k++) s->best_n[k] = nn[k], s->best_p[k] = p0[k];
@@ -192,7 +197,7 @@ static float best_offset(fit_state *st, const float n[3], uint32_t stride, float
     for (uint32_t t = 0; t < FIT_OFFSET_TRIALS; t++) {
         uint32_t i = st->sub_idx[lcg_next(&seed, st->sub_n)];
         float p0[3] = {b->x[i], b->y[i], b->z[i]};
-        float q = quantile_of_squares(st, p0, n, stride);
+        float q = quantile_of_squares(st, p0, n, stride, best);
         if (q < best) best = q, *off = vec3_dot(p0, n);
     }
     return best;
