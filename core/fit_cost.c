@@ -198,6 +198,15 @@ static inline uint32_t profile_segment(const fit_profile *pf, float y) {
     return k;
 }
 
+// profile_nearest goes into each footprint loop whole (GCC and Clang keep it out of line otherwise, a
+// call with the profile's fields reloaded for each of a fit's million queries: 2.6 % of a region
+// scan's fit); other compilers only lose that layout.
+#if defined(__GNUC__)
+#define FIT_COST_INLINE inline __attribute__((always_inline))
+#else
+#define FIT_COST_INLINE inline
+#endif
+
 // Where profile_nearest found the nearest point: a segment index (below n - 1), or one of these.
 #define PROFILE_NEAR_CAP UINT32_MAX         // nothing below the cap
 #define PROFILE_NEAR_LO (UINT32_MAX - 1u)   // the flat continuation left of the polyline, at z[0]
@@ -209,7 +218,7 @@ static inline uint32_t profile_segment(const fit_profile *pf, float y) {
 // distance so far (or the cap): exact below the cap, usually a few segments (none over the flat base).
 // Bounded by n. *where: the nearest point's place, for profile_near_point (most callers need the
 // distance alone, so the point itself is not computed here).
-static inline float profile_nearest(const fit_profile *pf, float y, float z, float cap, uint32_t *where) {
+static FIT_COST_INLINE float profile_nearest(const fit_profile *pf, float y, float z, float cap, uint32_t *where) {
     uint32_t n = pf->n;
     const float *py = pf->y, *pz = pf->z;
     *where = PROFILE_NEAR_CAP;
@@ -638,9 +647,12 @@ static core_err normal_eq_pass(fit_state *st, const float v[FIT_PARAMS_MAX], uin
     float ds = v[FIT_S] + FIT_LM_DS <= RIDGE_S_MAX ? FIT_LM_DS : -FIT_LM_DS;
     if (need_h) profile_build(st, &st->ps_dh, v[FIT_H] + dh, v[FIT_W], v[FIT_S], false);
     if (need_w) profile_build(st, &st->ps_dw, v[FIT_H], v[FIT_W] + dw, v[FIT_S], false);
+    // The fullness derivative's base, the direct sampler at s: at s != 0 that is st->ps itself (the
+    // same polyline, so the same distances: the pass reuses d).
+    const fit_profile *s0 = v[FIT_S] != 0.0f ? &st->ps : &st->ps_s0;
     if (need_s) {
         profile_build(st, &st->ps_ds, v[FIT_H], v[FIT_W], v[FIT_S] + ds, true);
-        profile_build(st, &st->ps_s0, v[FIT_H], v[FIT_W], v[FIT_S], true);
+        if (s0 == &st->ps_s0) profile_build(st, &st->ps_s0, v[FIT_H], v[FIT_W], v[FIT_S], true);
     }
     // d(local point)/d(parameter): translations -row k of D; rotations G l with G = (dD/da)^T D.
     float D[9], G[3][9];
@@ -699,7 +711,8 @@ static core_err normal_eq_pass(fit_state *st, const float v[FIT_PARAMS_MAX], uin
                 J[k] = (profile_nearest(pf, ly, lz, lim, &wh) - d) / (p == FIT_H ? dh : dw);
             } else if (p == FIT_S) {
                 uint32_t wh;
-                J[k] = (profile_nearest(&st->ps_ds, ly, lz, lim, &wh) - profile_nearest(&st->ps_s0, ly, lz, lim, &wh)) / ds;
+                float d0 = s0 == &st->ps ? d : profile_nearest(s0, ly, lz, lim, &wh);
+                J[k] = (profile_nearest(&st->ps_ds, ly, lz, lim, &wh) - d0) / ds;
             } else if (p == FIT_C1Y) {
                 J[k] = -gyk * w1;
             } else if (p == FIT_C1Z) {
@@ -723,8 +736,8 @@ static core_err normal_eq_pass(fit_state *st, const float v[FIT_PARAMS_MAX], uin
         }
     }
     if (st->stage_surface) { // the objective's template side (fit_evaluate); not the final covariance's
-        fit_cover_diff df = {need_h ? &st->ps_dh : 0, need_w ? &st->ps_dw : 0, need_s ? &st->ps_ds : 0,
-                             need_s ? &st->ps_s0 : 0, dh, dw, ds};
+        fit_cover_diff df = {need_h ? &st->ps_dh : 0, need_w ? &st->ps_dw : 0, need_s ? &st->ps_ds : 0, need_s ? s0 : 0, dh,
+                             dw, ds};
         fit_cover_rows(st, &ps, v, np, idx, D, G, &df, (float)rows, A, b);
         bend_gauge_rows(v, np, idx, (float)rows, A, b);
     }
