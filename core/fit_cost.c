@@ -101,6 +101,7 @@ void fit_profile_init(fit_state *st) {
     st->unit_n = 0;
     st->ls_eps = 1.0f; // unweighted until a surface stage estimates the noise's shape
     st->ps.valid = st->ps_dh.valid = st->ps_dw.valid = st->ps_ds.valid = st->ps_s0.valid = false;
+    st->direct_valid = false;
     // A fixed valid shape: the sampler cannot refuse it (unit_n = 0 would make every residual |z|).
     if (ridge_sample(&s, FIT_SURFACE_M, t) != CORE_OK || t->prof_n < 2u) return;
     uint32_t n = 0;
@@ -114,27 +115,29 @@ void fit_profile_init(fit_state *st) {
 // the ball-centre envelope, or that moved down by r), with its segment vectors, inverse squared
 // lengths and the cell table (cached: nothing to do when pf already holds (h, w)).
 // A fuller bump (s > 0, or direct) is sampled straight from its control points at FIT_DIRECT_N
-// uniform curve parameters (cheap: no template sample), then scaled the same way.
-#define FIT_DIRECT_PER_SPAN 16u
-#define FIT_DIRECT_N (FIT_DIRECT_PER_SPAN * (RIDGE_PROFILE_CPS - 3u) + 1u)
-_Static_assert(FIT_DIRECT_N <= RIDGE_PROFILE_SAMPLES_MAX, "direct profile samples over capacity");
-static uint32_t unit_direct(float s, float h, float w, float *y, float *z) {
-    float cy[RIDGE_PROFILE_CPS], cz[RIDGE_PROFILE_CPS];
-    ridge_profile_controls_full(1.0f, 1.0f, ridge_a_over_w_min(s), s, cy, cz);
-    for (uint32_t j = 0; j < FIT_DIRECT_N; j++) {
-        float N[SPLINE_ORDER];
-        uint32_t f = spline_basis(RIDGE_PROFILE_CPS, (float)j / (float)(FIT_DIRECT_N - 1u), N, 0);
-        float uy = N[0] * cy[f] + N[1] * cy[f + 1u] + N[2] * cy[f + 2u] + N[3] * cy[f + 3u];
-        float uz = N[0] * cz[f] + N[1] * cz[f + 1u] + N[2] * cz[f + 2u] + N[3] * cz[f + 3u];
-        y[j] = w * uy, z[j] = h * uz;
+// uniform curve parameters (cheap: no template sample; the unit bump of the last s is kept in
+// st->direct_y / direct_z), then scaled the same way.
+static uint32_t unit_direct(fit_state *st, float s, float h, float w, float *y, float *z) {
+    if (!st->direct_valid || st->direct_s != s) {
+        float cy[RIDGE_PROFILE_CPS], cz[RIDGE_PROFILE_CPS];
+        ridge_profile_controls_full(1.0f, 1.0f, ridge_a_over_w_min(s), s, cy, cz);
+        for (uint32_t j = 0; j < FIT_DIRECT_N; j++) {
+            float N[SPLINE_ORDER];
+            uint32_t f = spline_basis(RIDGE_PROFILE_CPS, (float)j / (float)(FIT_DIRECT_N - 1u), N, 0);
+            st->direct_y[j] = N[0] * cy[f] + N[1] * cy[f + 1u] + N[2] * cy[f + 2u] + N[3] * cy[f + 3u];
+            st->direct_z[j] = N[0] * cz[f] + N[1] * cz[f + 1u] + N[2] * cz[f + 2u] + N[3] * cz[f + 3u];
+        }
+        st->direct_s = s;
+        st->direct_valid = true;
     }
+    for (uint32_t j = 0; j < FIT_DIRECT_N; j++) y[j] = w * st->direct_y[j], z[j] = h * st->direct_z[j];
     return FIT_DIRECT_N;
 }
 
-static void profile_build(const fit_state *st, fit_profile *pf, float h, float w, float s, bool direct) {
+static void profile_build(fit_state *st, fit_profile *pf, float h, float w, float s, bool direct) {
     if (pf->valid && pf->h == h && pf->w == w && pf->s == s && pf->direct == direct) return;
     uint32_t n = st->unit_n;
-    if (s != 0.0f || direct) n = unit_direct(s, h, w, pf->y, pf->z);
+    if (s != 0.0f || direct) n = unit_direct(st, s, h, w, pf->y, pf->z);
     else
         for (uint32_t k = 0; k < n; k++) pf->y[k] = w * st->unit_y[k], pf->z[k] = h * st->unit_z[k];
     if (st->cfg.probe != RIDGE_PROBE_SURFACE && st->cfg.tip_r > 0.0f && n >= 2u) {
@@ -185,45 +188,71 @@ static inline float segment_d2(const fit_profile *pf, uint32_t k, float y, float
     return dy * dy + dz * dz;
 }
 
+// The segment of *pf under y (inside the polyline's span): fit_profile_segment, inlined here for the
+// footprint loops.
+static inline uint32_t profile_segment(const fit_profile *pf, float y) {
+    uint32_t n = pf->n;
+    float cf = (y - pf->lut_y0) * pf->lut_inv;
+    uint32_t c = cf > 0.0f ? (cf < (float)(RIDGE_PROFILE_SAMPLES_MAX - 1u) ? (uint32_t)cf : RIDGE_PROFILE_SAMPLES_MAX - 1u) : 0u;
+    uint32_t k = pf->lut[c];
+    for (uint32_t s = 0; s < n && k > 0u && pf->y[k] > y; s++) k--;        // rounding of the cell
+    for (uint32_t s = 0; s < n && k + 2u < n && pf->y[k + 1u] <= y; s++) k++; // y[k] <= y < y[k + 1]
+    return k;
+}
+
+// profile_nearest goes into each footprint loop whole (GCC and Clang keep it out of line otherwise, a
+// call with the profile's fields reloaded for each of a fit's million queries: 2.6 % of a region
+// scan's fit); other compilers only lose that layout.
+#if defined(__GNUC__)
+#define FIT_COST_INLINE inline __attribute__((always_inline))
+#else
+#define FIT_COST_INLINE inline
+#endif
+
+// Where profile_nearest found the nearest point: a segment index (below n - 1), or one of these.
+#define PROFILE_NEAR_CAP UINT32_MAX         // nothing below the cap
+#define PROFILE_NEAR_LO (UINT32_MAX - 1u)   // the flat continuation left of the polyline, at z[0]
+#define PROFILE_NEAR_HI (UINT32_MAX - 2u)   // the flat continuation right of it, at z[n - 1]
+
 // Orthogonal distance in the local (y, z) plane from (y, z) to the profile polyline *pf (flat
 // continuation beyond its ends), at most cap: the segment under y (from the cell table), then a walk
 // outwards on both sides that stops once a segment's nearer end is farther across than the best
 // distance so far (or the cap): exact below the cap, usually a few segments (none over the flat base).
-// Bounded by n.
-// *near_y, *near_z: the nearest point (when the distance is below the cap).
-static inline float profile_nearest(const fit_profile *pf, float y, float z, float cap, float *near_y, float *near_z) {
+// Bounded by n. *where: the nearest point's place, for profile_near_point (most callers need the
+// distance alone, so the point itself is not computed here).
+static FIT_COST_INLINE float profile_nearest(const fit_profile *pf, float y, float z, float cap, uint32_t *where) {
     uint32_t n = pf->n;
     const float *py = pf->y, *pz = pf->z;
-    *near_y = y, *near_z = 0.0f;
+    *where = PROFILE_NEAR_CAP;
     if (n < 2u) return fm_minf(fm_absf(z), cap);
     // Over a flat end and nearer to it than to the rest (which lies beyond flat_lo / flat_hi across):
     // the distance to the flat line, with no search (most of the footprint is base).
     if (y <= pf->flat_lo) {
         float d = fm_absf(z - pz[0]);
         if (pf->flat_lo - y >= d) {
-            *near_z = pz[0];
+            *where = PROFILE_NEAR_LO;
             return fm_minf(d, cap);
         }
     } else if (y >= pf->flat_hi) {
         float d = fm_absf(z - pz[n - 1u]);
         if (y - pf->flat_hi >= d) {
-            *near_z = pz[n - 1u];
+            *where = PROFILE_NEAR_HI;
             return fm_minf(d, cap);
         }
     }
     float best2 = cap * cap;
-    uint32_t kb = UINT32_MAX;  // nearest segment (UINT32_MAX: an end's flat continuation or the cap)
+    uint32_t kb = PROFILE_NEAR_CAP;
     uint32_t right, left; // first segment to try on each side (left: UINT32_MAX for none)
     if (y <= py[0]) {
         float d2 = (z - pz[0]) * (z - pz[0]);
-        if (d2 < best2) best2 = d2, *near_z = pz[0];
+        if (d2 < best2) best2 = d2, kb = PROFILE_NEAR_LO;
         right = 0u, left = UINT32_MAX;
     } else if (y >= py[n - 1u]) {
         float d2 = (z - pz[n - 1u]) * (z - pz[n - 1u]);
-        if (d2 < best2) best2 = d2, *near_z = pz[n - 1u];
+        if (d2 < best2) best2 = d2, kb = PROFILE_NEAR_HI;
         right = n, left = n - 2u;
     } else {
-        uint32_t lo = fit_profile_segment(pf, y);
+        uint32_t lo = profile_segment(pf, y);
         float d2 = segment_d2(pf, lo, y, z);
         if (d2 < best2) best2 = d2, kb = lo;
         right = lo + 1u, left = lo > 0u ? lo - 1u : UINT32_MAX;
@@ -241,17 +270,26 @@ static inline float profile_nearest(const fit_profile *pf, float y, float z, flo
         if (d2 < best2) best2 = d2, kb = j;
         if (j == 0u) break;
     }
-    if (kb != UINT32_MAX) {
-        float qy = y - py[kb], qz = z - pz[kb];
-        float f = fm_clampf((qy * pf->ey[kb] + qz * pf->ez[kb]) * pf->il2[kb], 0.0f, 1.0f);
-        *near_y = py[kb] + f * pf->ey[kb], *near_z = pz[kb] + f * pf->ez[kb];
-    }
+    *where = kb;
     return fm_sqrtf(best2);
 }
 
+// The nearest point (*near_y, *near_z) of profile_nearest's answer `where` for (y, z): (y, 0) when it
+// found nothing below the cap.
+static void profile_near_point(const fit_profile *pf, uint32_t where, float y, float z, float *near_y, float *near_z) {
+    *near_y = y, *near_z = 0.0f;
+    if (where == PROFILE_NEAR_LO) *near_z = pf->z[0];
+    else if (where == PROFILE_NEAR_HI) *near_z = pf->z[pf->n - 1u];
+    else if (where != PROFILE_NEAR_CAP) {
+        float qy = y - pf->y[where], qz = z - pf->z[where];
+        float f = fm_clampf((qy * pf->ey[where] + qz * pf->ez[where]) * pf->il2[where], 0.0f, 1.0f);
+        *near_y = pf->y[where] + f * pf->ey[where], *near_z = pf->z[where] + f * pf->ez[where];
+    }
+}
+
 static inline float profile_distance(const fit_state *st, float y, float z, float cap) {
-    float ny, nz;
-    return profile_nearest(&st->ps, y, z, cap, &ny, &nz);
+    uint32_t where;
+    return profile_nearest(&st->ps, y, z, cap, &where);
 }
 
 // The surface least squares' residual. Orthogonal residuals see a point's noise only across the
@@ -362,23 +400,36 @@ static inline bool footprint_local(const footprint_frame *f, const pose *ps, con
 // moves made each trial step's cost jump, by far more than a noise-free fit's whole residual sum, so
 // the Levenberg-Marquardt steps were refused and the fit stopped short of its minimum. A point beyond
 // the current template's ends keeps its cross-section distance, so sliding off still costs.
+// The first evaluation lists those points (st->ls_idx): while the footprint list is not gathered
+// again, a loop visits the listed points alone, with no second transform per point to test them
+// against the first template, and the same points in the same order as the test would pass.
 typedef struct ls_select {
-    bool fixed;
+    bool fixed, listed;
     footprint_frame f0;
     const pose *ps0;
+    const uint32_t *idx; // the points to visit: idx[0], idx[stride], ... below n
+    uint32_t n, stride;
 } ls_select;
 
-static void ls_select_of(const fit_state *st, ls_select *sel) {
+// The selection of a footprint loop at the given stride (after the footprint list is up to date).
+static void ls_select_of(const fit_state *st, uint32_t stride, ls_select *sel) {
+    if (stride == 0u) stride = 1u;
     sel->fixed = st->stage_surface && st->ls_ref != 0u;
-    if (sel->fixed) footprint_frame_of(st->ls_v, &sel->f0);
+    sel->listed = sel->fixed && st->ls_list && st->ls_stride == stride;
+    if (sel->fixed && !sel->listed) footprint_frame_of(st->ls_v, &sel->f0);
     sel->ps0 = &st->ls_pose;
+    sel->idx = sel->listed ? st->ls_idx : st->fp_idx;
+    sel->n = sel->listed ? st->ls_ref : st->fp_n;
+    sel->stride = sel->listed ? 1u : stride;
 }
 
 static inline bool ls_local(const ls_select *sel, const footprint_frame *f, const pose *ps, const bins *b, uint32_t i,
                             float l[3], float *ly, float *lz) {
     if (!sel->fixed) return footprint_local(f, ps, b, i, l, ly, lz);
-    float l0[3], y0, z0;
-    if (!footprint_local(&sel->f0, sel->ps0, b, i, l0, &y0, &z0)) return false;
+    if (!sel->listed) {
+        float l0[3], y0, z0;
+        if (!footprint_local(&sel->f0, sel->ps0, b, i, l0, &y0, &z0)) return false;
+    }
     (void)footprint_place(f, ps, b, i, l, ly, lz);
     return true;
 }
@@ -428,6 +479,7 @@ static void footprint_gather(fit_state *st, const pose *ps, const float v[FIT_PA
         if (pass == 1u) st->fp_n = n;
     }
     st->fp_owned = owned;
+    st->ls_list = false; // the surface stage's list may hold points this one has not: its test again
     st->fp_pose = *ps;
     st->fp_len = v[FIT_LEN], st->fp_a = v[FIT_A];
     st->fp_margin = margin;
@@ -480,13 +532,15 @@ static void noise_shape(fit_state *st, const pose *ps, const float v[FIT_PARAMS_
     bool have_prev = false;
     for (uint32_t j = 0; j < st->fp_n; j += stride) {
         float l[3], ly = 0.0f, lz = 0.0f, ny, nz;
+        uint32_t where = PROFILE_NEAR_CAP;
         bool used = footprint_local(&f, ps, st->scan, st->fp_idx[j], l, &ly, &lz);
         used = used && !(hs * lz > foot_lo && hs * lz < foot_hi && fm_absf(ly) < foot_y);
-        float d = used ? profile_nearest(&st->ps, ly, lz, cap, &ny, &nz) : cap;
+        float d = used ? profile_nearest(&st->ps, ly, lz, cap, &where) : cap;
         if (!(d < cap)) { // outside the least squares or an outlier: breaks the chain of neighbours
             have_prev = false;
             continue;
         }
+        profile_near_point(&st->ps, where, ly, lz, &ny, &nz);
         float r = lz >= nz ? d : -d, c2 = 1.0f;
         if (ly > st->ps.flat_lo && ly < st->ps.flat_hi) { // on the bump: its segment's cos^2 = 1 / (1 + g'^2)
             uint32_t k = fit_profile_segment(&st->ps, ly);
@@ -522,18 +576,19 @@ static float footprint_term(fit_state *st, const pose *ps, const float v[FIT_PAR
     const bins *b = st->scan;
     footprint_frame f;
     footprint_frame_of(v, &f);
-    uint32_t stride = st->sub_n / (nsub ? nsub : 1u);
-    if (stride == 0u) stride = 1u;
     float sum = 0.0f;
     uint32_t count = 0, under = 0;
     const bool surface_ls = squared && st->stage_surface;
-    if (surface_ls && st->ls_ref == 0u) noise_shape(st, ps, v); // the stage's weights, fixed with its points
+    const bool record = surface_ls && st->ls_ref == 0u; // the stage's first evaluation lists its points
+    if (record) noise_shape(st, ps, v);                  // the stage's weights, fixed with its points
     ls_select sel;
-    ls_select_of(st, &sel);
-    sel.fixed = sel.fixed && surface_ls;
-    for (uint32_t j = 0; j < st->fp_n; j += stride) {
+    ls_select_of(st, st->sub_n / (nsub ? nsub : 1u), &sel);
+    if (!surface_ls) sel.fixed = sel.listed = false, sel.idx = st->fp_idx, sel.n = st->fp_n;
+    for (uint32_t j = 0; j < sel.n; j += sel.stride) {
         float l[3], ly, lz;
-        if (!ls_local(&sel, &f, ps, b, st->fp_idx[j], l, &ly, &lz)) continue;
+        uint32_t i = sel.idx[j];
+        if (!ls_local(&sel, &f, ps, b, i, l, &ly, &lz)) continue;
+        if (record) st->ls_idx[under] = i; // under < fp_n <= FIT_FOOTPRINT_MAX <= FIT_SUBSET_MAX
         under++;
         float zl = hs * lz;
         if (zl > foot_lo && zl < foot_hi && fm_absf(ly) < foot_y) continue;
@@ -551,10 +606,11 @@ static float footprint_term(fit_state *st, const pose *ps, const float v[FIT_PAR
         // covers scan there): the band's edges move with h and the pose, and counting its points as
         // lost outliers made every step that moves a few points across an edge cost cap^2 each,
         // far above a noise-free fit's whole residual sum, so the least squares stopped short.
-        if (st->ls_ref == 0u) {
+        if (record) {
             st->ls_ref = under;
             st->ls_pose = *ps;
             for (uint32_t p = 0; p < FIT_PARAMS_MAX; p++) st->ls_v[p] = v[p];
+            st->ls_list = true, st->ls_stride = sel.stride;
         }
         uint32_t lost = under < st->ls_ref ? st->ls_ref - under : 0u;
         if (lost) return (sum + cap * cap * (float)lost) / (float)(count + lost);
@@ -694,9 +750,12 @@ static void bend_gauge_rows(const float v[FIT_PARAMS_MAX], uint32_t np, const ui
 // The residual of the least squares at (y, z) on *pf: the weighted one (ls_residual) or the orthogonal
 // distance capped at lim.
 static inline float residual_on(const fit_state *st, const fit_profile *pf, bool weighted, float y, float z, float lim) {
-    float a, b;
-    if (weighted) return ls_residual(st, pf, y, z, &a, &b);
-    return profile_nearest(pf, y, z, lim, &a, &b);
+    if (weighted) {
+        float gy, gz;
+        return ls_residual(st, pf, y, z, &gy, &gz);
+    }
+    uint32_t where;
+    return profile_nearest(pf, y, z, lim, &where);
 }
 
 // fit_footprint_normal_eq's pass; with u (2 x np, row-major), also each point's squared residual d^2
@@ -719,9 +778,12 @@ static core_err normal_eq_pass(fit_state *st, const float v[FIT_PARAMS_MAX], uin
     float ds = v[FIT_S] + FIT_LM_DS <= RIDGE_S_MAX ? FIT_LM_DS : -FIT_LM_DS;
     if (need_h) profile_build(st, &st->ps_dh, v[FIT_H] + dh, v[FIT_W], v[FIT_S], false);
     if (need_w) profile_build(st, &st->ps_dw, v[FIT_H], v[FIT_W] + dw, v[FIT_S], false);
+    // The fullness derivative's base, the direct sampler at s: at s != 0 that is st->ps itself (the
+    // same polyline, so the same distances: the pass reuses d).
+    const fit_profile *s0 = v[FIT_S] != 0.0f ? &st->ps : &st->ps_s0;
     if (need_s) {
         profile_build(st, &st->ps_ds, v[FIT_H], v[FIT_W], v[FIT_S] + ds, true);
-        profile_build(st, &st->ps_s0, v[FIT_H], v[FIT_W], v[FIT_S], true);
+        if (s0 == &st->ps_s0) profile_build(st, &st->ps_s0, v[FIT_H], v[FIT_W], v[FIT_S], true);
     }
     // d(local point)/d(parameter): translations -row k of D; rotations G l with G = (dD/da)^T D.
     float D[9], G[3][9];
@@ -746,15 +808,13 @@ static core_err normal_eq_pass(fit_state *st, const float v[FIT_PARAMS_MAX], uin
     footprint_frame f;
     footprint_frame_of(v, &f);
     float half_len = f.half_len, L2 = f.L2;
-    uint32_t stride = st->sub_n / (st->stage_sub ? st->stage_sub : 1u);
-    if (stride == 0u) stride = 1u;
     ls_select sel;
-    ls_select_of(st, &sel);
+    ls_select_of(st, st->sub_n / (st->stage_sub ? st->stage_sub : 1u), &sel);
     const bool weighted = st->ls_eps < 1.0f;
     uint32_t rows = 0; // the scan side's points in the least squares (capped ones too: they count in its mean)
-    for (uint32_t j = 0; j < st->fp_n; j += stride) {
+    for (uint32_t j = 0; j < sel.n; j += sel.stride) {
         float l[3], ly, lz;
-        if (!ls_local(&sel, &f, &ps, bn, st->fp_idx[j], l, &ly, &lz)) continue;
+        if (!ls_local(&sel, &f, &ps, bn, sel.idx[j], l, &ly, &lz)) continue;
         // Bend weights at l[0], for the Jacobian only.
         float w1 = l[0] * (l[0] - half_len) / L2, w3 = l[0] * (l[0] + half_len) / L2;
         float zl = hs * lz;
@@ -765,9 +825,11 @@ static core_err normal_eq_pass(fit_state *st, const float v[FIT_PARAMS_MAX], uin
             r = ls_residual(st, &st->ps, ly, lz, &gy, &gz);
             if (!(fm_absf(r) < lim)) continue; // capped (constant)
         } else {
+            uint32_t where;
             float cy, cz;
-            r = profile_nearest(&st->ps, ly, lz, lim, &cy, &cz);
+            r = profile_nearest(&st->ps, ly, lz, lim, &where);
             if (!(r < lim) || !(r > 0.0f)) continue; // capped (constant) or on the profile (no direction)
+            profile_near_point(&st->ps, where, ly, lz, &cy, &cz);
             gy = (ly - cy) / r, gz = (lz - cz) / r;
         }
         float ar = fm_absf(r), wt = ar <= cap ? 1.0f : cap / ar; // the surface stages' Huber loss: its IRLS weight
@@ -786,8 +848,8 @@ static core_err normal_eq_pass(fit_state *st, const float v[FIT_PARAMS_MAX], uin
                 const fit_profile *pf = p == FIT_H ? &st->ps_dh : &st->ps_dw;
                 J[k] = (residual_on(st, pf, weighted, ly, lz, lim) - r) / (p == FIT_H ? dh : dw);
             } else if (p == FIT_S) {
-                J[k] = (residual_on(st, &st->ps_ds, weighted, ly, lz, lim) -
-                        residual_on(st, &st->ps_s0, weighted, ly, lz, lim)) / ds;
+                float r0 = s0 == &st->ps ? r : residual_on(st, s0, weighted, ly, lz, lim);
+                J[k] = (residual_on(st, &st->ps_ds, weighted, ly, lz, lim) - r0) / ds;
             } else if (p == FIT_C1Y) {
                 J[k] = -gyk * w1;
             } else if (p == FIT_C1Z) {
@@ -811,8 +873,8 @@ static core_err normal_eq_pass(fit_state *st, const float v[FIT_PARAMS_MAX], uin
         }
     }
     if (st->stage_surface) { // the objective's template side (fit_evaluate); not the final covariance's
-        fit_cover_diff df = {need_h ? &st->ps_dh : 0, need_w ? &st->ps_dw : 0, need_s ? &st->ps_ds : 0,
-                             need_s ? &st->ps_s0 : 0, dh, dw, ds};
+        fit_cover_diff df = {need_h ? &st->ps_dh : 0, need_w ? &st->ps_dw : 0, need_s ? &st->ps_ds : 0, need_s ? s0 : 0, dh,
+                             dw, ds};
         fit_cover_rows(st, &ps, v, np, idx, D, G, &df, (float)rows, A, b);
         bend_gauge_rows(v, np, idx, (float)rows, A, b);
     }
@@ -835,15 +897,7 @@ core_err fit_footprint_noise_rows(fit_state *st, const float v[FIT_PARAMS_MAX], 
     return normal_eq_pass(st, v, np, idx, A, b, u, acc);
 }
 
-uint32_t fit_profile_segment(const fit_profile *pf, float y) {
-    uint32_t n = pf->n;
-    float cf = (y - pf->lut_y0) * pf->lut_inv;
-    uint32_t c = cf > 0.0f ? (cf < (float)(RIDGE_PROFILE_SAMPLES_MAX - 1u) ? (uint32_t)cf : RIDGE_PROFILE_SAMPLES_MAX - 1u) : 0u;
-    uint32_t k = pf->lut[c];
-    for (uint32_t s = 0; s < n && k > 0u && pf->y[k] > y; s++) k--;        // rounding of the cell
-    for (uint32_t s = 0; s < n && k + 2u < n && pf->y[k + 1u] <= y; s++) k++; // y[k] <= y < y[k + 1]
-    return k;
-}
+uint32_t fit_profile_segment(const fit_profile *pf, float y) { return profile_segment(pf, y); }
 
 // Height of the profile polyline *pf at y (flat continuation beyond its ends): the profile is a graph
 // over y, so a point lies above it (outside the ridge) exactly when its z exceeds this.
@@ -852,7 +906,7 @@ float fit_profile_height_at(const fit_profile *pf, float y) {
     if (n < 2u) return 0.0f;
     if (y <= pf->y[0]) return pf->z[0];
     if (y >= pf->y[n - 1u]) return pf->z[n - 1u];
-    uint32_t k = fit_profile_segment(pf, y);
+    uint32_t k = profile_segment(pf, y);
     float ey = pf->ey[k];
     return ey > 0.0f ? pf->z[k] + (y - pf->y[k]) / ey * pf->ez[k] : pf->z[k];
 }
