@@ -7,6 +7,7 @@
 // while suspended) and ABORT of a suspended fit.
 // Method: a real build/ridge-board on a loopback port, libmodbus clients, the shipped replica region.
 #include <math.h>               // fabs
+#include <time.h>               // nanosleep
 #include "core/fit.h"           // FIT_BIT, FIT_W
 #include "tests/board_client.h" // board_spawn, client, cmd, upload_all
 #include "tests/check.h"        // RUN, CHECK
@@ -137,15 +138,21 @@ static void suspend_resume_abort(void) {
     CHECK(exception_of(cmd(m, CMD_RESUME)) == 3); // not suspended
     CHECK(reg(m, REG_ERROR_CODE) == ERR_BAD_STATE && reg(m, REG_CMD_RESULT) == ERR_BAD_STATE);
     CHECK(exception_of(cmd(m, CMD_SUSPEND)) == 3); // not fitting
-    // SUSPEND right after START (the fit has not begun yet): it suspends once begun.
+    // SUSPEND right after START: it suspends the fit wherever the SUSPEND finds it. Where that is
+    // depends on when the request arrives (during the initialisation: before the first evaluation;
+    // later: mid-fit), so this part asserts what holds in both: the fit stands still while suspended
+    // and RESUME finishes it unchanged. The before-any-evaluation promise is the deterministic
+    // START_SUSPENDED path below (the same pending suspension).
     uint16_t rseq0 = reg(m, REG_STATUS_RESULT_SEQ);
     CHECK(cmd(m, CMD_START_FIT) == 2 && cmd(m, CMD_SUSPEND) == 2);
     CHECK(wait_state(m, STATE_SUSPENDED, 5000) == STATE_SUSPENDED);
-    // It suspended once the initialisation (run in slices) had its start, before any evaluation:
-    // LIVE_* show the automatic start's template, and nothing has been evaluated yet.
-    uint16_t ev[2];
-    CHECK(modbus_read_registers(m, REG_EVALS, 2, ev) == 2 && reg_get_u32(ev) == 0u);
+    uint16_t ev[2], ev_later[2];
+    CHECK(modbus_read_registers(m, REG_EVALS, 2, ev) == 2);
     CHECK(reg_f32(m, REG_LIVE_H) > 1.0f && reg_f32(m, REG_LIVE_H) < 3.5f && reg_f32(m, REG_LIVE_W) > 1.0f);
+    struct timespec pause = {0, 50000000L}; // 50 ms: dozens of the board's slices
+    nanosleep(&pause, NULL);
+    CHECK(modbus_read_registers(m, REG_EVALS, 2, ev_later) == 2 && reg_get_u32(ev_later) == reg_get_u32(ev));
+    CHECK(reg(m, REG_STATE) == STATE_SUSPENDED);
     CHECK(cmd(m, CMD_RESUME) == 2);
     CHECK(wait_not_fitting(m, 20000) == STATE_DONE);
     CHECK(reg(m, REG_STATUS_RESULT_SEQ) == (uint16_t)(rseq0 + 1u));
@@ -156,6 +163,10 @@ static void suspend_resume_abort(void) {
     CHECK(modbus_write_registers(m, REG_P_FLAGS, 1, &flags) == 1);
     CHECK(cmd(m, CMD_START_FIT) == 2);
     CHECK(wait_state(m, STATE_SUSPENDED, 5000) == STATE_SUSPENDED);
+    // It suspended once the initialisation (run in slices) had its start, before any evaluation:
+    // LIVE_* show the automatic start's template, and nothing has been evaluated yet.
+    CHECK(modbus_read_registers(m, REG_EVALS, 2, ev) == 2 && reg_get_u32(ev) == 0u);
+    CHECK(reg_f32(m, REG_LIVE_H) > 1.0f && reg_f32(m, REG_LIVE_H) < 3.5f && reg_f32(m, REG_LIVE_W) > 1.0f);
     CHECK(cmd(m, CMD_ABORT) == 2);
     CHECK(wait_state(m, STATE_ABORTED, 5000) == STATE_ABORTED);
     CHECK(reg(m, REG_R_STOP) == FIT_STOP_ABORTED && reg(m, REG_R_VERDICT) == VERDICT_INDETERMINATE);
