@@ -13,6 +13,7 @@
 // few tolerances. LM never calls the pattern search, nor the other way round. Bounds are kept by clamping.
 #include "fit_internal.h" // fit_lm_start, fit_lm_iterate, fit_footprint_normal_eq
 #include "fmath.h"        // fm_absf, fm_clampf, fm_maxf, fm_minf, fm_sqrtf
+#include "ridge.h"        // ridge_a_over_w_min
 
 // Normal-equation passes per stage (a stage normally converges in 3-6).
 #define FIT_LM_PASSES_MAX 24u
@@ -133,6 +134,25 @@ static core_err lm_iterate(fit_state *st, fit_lm_outcome *out) {
         float dv = fm_absf(trial[p] - mn->v[p]);
         small &= dv < mn->tol[p];
         moved |= trial[p] != mn->v[p];
+    }
+    // The template's total width a (no stage's LM frees it) bounds w and the fullness jointly: a >=
+    // ridge_a_over_w_min(s) w (ridge.h). A step past that bound is infeasible at every damping along
+    // the same direction, so damping alone shrank every parameter's step to nothing (coverage/14 of
+    // the corpus: eight passes at lambda up to 2e3, then a pattern search of 170 evaluations doing LM's
+    // work). The trial keeps the fullness where it is instead, and w too when it would still cross the
+    // bound (v satisfies it), and moves the others. Only such trials change: corpus seed 2026,
+    // coverage/14 480 -> 306 evaluations, 9 more cases 1-9 fewer, every verdict as before.
+    if (trial[FIT_A] < ridge_a_over_w_min(trial[FIT_S]) * trial[FIT_W]) {
+        small = true;
+        moved = false;
+        trial[FIT_S] = mn->v[FIT_S];
+        float amin = ridge_a_over_w_min(trial[FIT_S]);
+        if (trial[FIT_A] < amin * trial[FIT_W]) trial[FIT_W] = mn->v[FIT_W];
+        for (uint32_t k = 0; k < np; k++) {
+            uint32_t p = mn->lm_idx[k];
+            small &= fm_absf(trial[p] - mn->v[p]) < mn->tol[p];
+            moved |= trial[p] != mn->v[p];
+        }
     }
     if (!moved) return *out = polish(st), CORE_OK; // pinned at the bounds
     float c, M;

@@ -2,8 +2,8 @@
 // Each free parameter in turn is tried at v + step, then v - step; a success keeps going the same way
 // with the step doubled (up to step_max), a failure on both sides halves the step and moves on.
 // Converged when every free step is below its tolerance; a success must clear FIT_GAIN_REL_MIN of
-// the cost. No allocation, no gradients: M is not smooth
-// (nearest-point switches), so a derivative-free search is the robust choice. The surface-only stages'
+// the cost (FIT_GAIN_REL_MIN_SURFACE for the along-axis slide in the surface stages). No allocation,
+// no gradients: M is not smooth (nearest-point switches), so a derivative-free search is the robust choice. The surface-only stages'
 // least squares is smooth enough for Levenberg-Marquardt steps (fit_lm.c); fit.c chooses between the
 // two for each stage and hands the stage over to this search (fit_min_take_over) when LM gives up.
 #include "fit_internal.h" // fit_state, fit_min_iterate
@@ -17,6 +17,15 @@
 // template sliding along its own axis) keeps winning such gains, doubling its step each time, and the
 // stage never converges: hundreds of evaluations for a change in the seventh digit.
 #define FIT_GAIN_REL_MIN 1e-5f
+// The along-axis slide in the surface stages: there the scan side's point set is fixed and keeps its
+// cross-section distances beyond the template's ends (fit_cost.c), so the slide moves the cost only
+// through the template's side (probes measured to their nearest scan points, switching from one point
+// to the next in steps of a few 1e-5 of the cost) and the bend. The polish after LM (fit_lm.c hands
+// it over at 1.5 tolerances) took those steps for gains on every sweep, doubling the slide up to
+// 0.6 mm, 22 evaluations a sweep: coverage/29 of the corpus spent 110 of them after its last real
+// gain. A slide's gain there must clear this (corpus seed 2026: coverage/29 503 -> 396 evaluations,
+// h and w as before to 9 digits).
+#define FIT_GAIN_REL_MIN_SURFACE 1e-4f
 
 static uint32_t next_free(uint32_t mask, uint32_t k) {
     for (uint32_t i = 1; i <= FIT_PARAM_COUNT; i++) {
@@ -97,7 +106,8 @@ int fit_min_iterate(fit_state *st) {
         float c, M;
         core_err e = fit_evaluate(st, trial, st->stage_m, st->stage_sub, &c, &M, &buf);
         if (e != CORE_OK) return e;
-        if (c < mn->cost - FIT_GAIN_REL_MIN * mn->cost) {
+        float gain_min = st->stage_surface && k == FIT_TX ? FIT_GAIN_REL_MIN_SURFACE : FIT_GAIN_REL_MIN;
+        if (c < mn->cost - gain_min * mn->cost) {
             mn->v[k] = trial_k;
             mn->cost = c;
             mn->M = M;
