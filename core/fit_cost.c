@@ -335,7 +335,7 @@ static float ls_residual(const fit_state *st, const fit_profile *pf, float y, fl
     if (n < 2u) return z;
     if (y <= pf->flat_lo) return z - pf->z[0];
     if (y >= pf->flat_hi) return z - pf->z[n - 1u];
-    uint32_t k = fit_profile_segment(pf, y);
+    uint32_t k = profile_segment(pf, y);
     float ey = pf->ey[k];
     if (!(ey > 0.0f)) return z - pf->z[k];
     float t = fm_clampf((y - pf->y[k]) / ey, 0.0f, 1.0f), slope = pf->ez[k] / ey, eps = st->ls_eps;
@@ -543,7 +543,7 @@ static void noise_shape(fit_state *st, const pose *ps, const float v[FIT_PARAMS_
         profile_near_point(&st->ps, where, ly, lz, &ny, &nz);
         float r = lz >= nz ? d : -d, c2 = 1.0f;
         if (ly > st->ps.flat_lo && ly < st->ps.flat_hi) { // on the bump: its segment's cos^2 = 1 / (1 + g'^2)
-            uint32_t k = fit_profile_segment(&st->ps, ly);
+            uint32_t k = profile_segment(&st->ps, ly);
             c2 = 1.0f / (1.0f + segment_slope2(&st->ps, k));
         }
         float dx = l[0] - l_prev[0], dy = l[1] - l_prev[1];

@@ -59,12 +59,16 @@ float fit_student_t95(float dof) {
     return z + u * (g1 + u * (g2 + u * g3));
 }
 
+// A pivot below COV_PIVOT_MIN of its parameter's original diagonal diag0 (or no diagonal at all): the
+// parameter is unidentifiable and dropped (fixed), in every elimination here.
+static bool pivot_dropped(float piv, float diag0) { return !(diag0 > 0.0f) || !(piv > COV_PIVOT_MIN * diag0); }
+
 // In-place elimination of the first nn of the q x q symmetric matrix M (row-major), leaving the Schur
 // complement in the trailing block. A pivot below COV_PIVOT_MIN of diag0 drops its parameter.
 static void eliminate(float *M, const float *diag0, uint32_t q, uint32_t nn) {
     for (uint32_t k = 0; k < nn; k++) {
         float piv = M[k * q + k];
-        if (!(diag0[k] > 0.0f) || !(piv > COV_PIVOT_MIN * diag0[k])) continue; // unidentifiable: fixed
+        if (pivot_dropped(piv, diag0[k])) continue; // unidentifiable: fixed
         for (uint32_t r = k + 1u; r < q; r++) {
             float f = M[r * q + k] / piv;
             for (uint32_t c = k + 1u; c < q; c++) M[r * q + c] -= f * M[k * q + c];
@@ -81,7 +85,7 @@ static void invert_block(const float *M, uint32_t q, uint32_t o, uint32_t ns, co
     bool dead[3] = {false, false, false};
     for (uint32_t k = 0; k < ns; k++) {
         float piv = W[k][k];
-        if (!(diag0[o + k] > 0.0f) || !(piv > COV_PIVOT_MIN * diag0[o + k])) {
+        if (pivot_dropped(piv, diag0[o + k])) {
             dead[k] = true;
             continue;
         }
@@ -104,7 +108,7 @@ static void solve_dropping(const float *A, const float *diag0, uint32_t q, const
     for (uint32_t k = 0; k < q; k++) r[k] = e[k];
     for (uint32_t k = 0; k < q; k++) {
         float piv = M[k * q + k];
-        dead[k] = !(diag0[k] > 0.0f) || !(piv > COV_PIVOT_MIN * diag0[k]);
+        dead[k] = pivot_dropped(piv, diag0[k]);
         if (dead[k]) continue;
         for (uint32_t rr = k + 1u; rr < q; rr++) {
             float f = M[rr * q + k] / piv;
