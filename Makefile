@@ -8,6 +8,9 @@ CXX    ?= c++
 PREFIX ?= /usr/local
 DESTDIR ?=
 OPT    ?= -O2
+# The core alone at -O3: its results are bit for bit those of -O2 (-ffp-contract=off), in 5 % fewer
+# instructions on the slowest corpus fits. The M4F image keeps its own flags (tests/target/check_target.sh).
+CORE_OPT ?= -O3
 SAN    ?=
 
 PKGS := libmodbus libgpiod liblzf inih libmosquitto zlib jansson
@@ -22,7 +25,7 @@ WARN := -Wall -Wextra -Werror -Wshadow -Wdouble-promotion -Wconversion -Wstrict-
 # -iquote .: every include names its file from the top folder ("core/fit.h", "sim/synth/synth.h").
 CFLAGS_ALL = -std=c11 -iquote . $(WARN) $(OPT) $(SAN) -g -fno-math-errno -ffp-contract=off -D_DEFAULT_SOURCE -MMD -MP $(CFLAGS)
 # The core is stricter still: no libc headers beyond the freestanding ones, no builtin memset loops.
-CORE_CFLAGS = $(CFLAGS_ALL) -ffreestanding -fno-tree-loop-distribute-patterns
+CORE_CFLAGS = $(CFLAGS_ALL) $(CORE_OPT) -ffreestanding -fno-tree-loop-distribute-patterns
 LDLIBS_ALL = $(PKG_LIBS) -lm -lpthread $(LDLIBS)
 
 CORE_SRC  := $(wildcard core/*.c core/fit/*.c)
@@ -131,7 +134,7 @@ test: deps-test
 
 # The whole suite again under AddressSanitizer and UndefinedBehaviorSanitizer.
 sanitize: deps-test
-	@$(MAKE) --no-print-directory BUILD=build/san OPT=-O1 \
+	@$(MAKE) --no-print-directory BUILD=build/san OPT=-O1 CORE_OPT=-O1 \
 	    SAN="-fsanitize=address,undefined,float-cast-overflow -fno-omit-frame-pointer -fno-sanitize-recover=all" tests
 	@BUILD=build/san ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 bash tests/run.sh $(T)
 

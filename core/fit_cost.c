@@ -416,7 +416,8 @@ static void ls_select_of(const fit_state *st, uint32_t stride, ls_select *sel) {
     if (stride == 0u) stride = 1u;
     sel->fixed = st->stage_surface && st->ls_ref != 0u;
     sel->listed = sel->fixed && st->ls_list && st->ls_stride == stride;
-    if (sel->fixed && !sel->listed) footprint_frame_of(st->ls_v, &sel->f0);
+    // Set on every path (read only when fixed and not listed): -O3 cannot prove that and warns.
+    footprint_frame_of(st->ls_v, &sel->f0);
     sel->ps0 = &st->ls_pose;
     sel->idx = sel->listed ? st->ls_idx : st->fp_idx;
     sel->n = sel->listed ? st->ls_ref : st->fp_n;
