@@ -31,10 +31,12 @@ core_err fit_init_scale(fit_state *st) { return scale_measure(st); }
 // candidates' bands left out, the robust plane).
 static float fit_base(fit_state *st, const profile_geom *g) {
     base_project_subset(st);
+    bool feature[FIT_CANDIDATES_MAX];
+    for (uint32_t i = 0; i < st->cand_n; i++) feature[i] = cand_is_feature(st, i); // a noise extreme keeps its base
     for (uint32_t j = 0; j < st->sub_n; j++) {
         bool keep = true;
         for (uint32_t i = 0; i < st->cand_n && keep; i++) {
-            if (!cand_is_feature(st, i)) continue; // a noise extreme keeps its base
+            if (!feature[i]) continue;
             float excl = fm_maxf(FIT_BAND_EXCLUDE * st->cand[i].w0, 3.0f * g->bw);
             keep = fm_absf(scan_across(st, g, j) - st->cand_across[i]) > excl;
         }

@@ -96,23 +96,28 @@ static bool trial_plane(const fit_state *st, uint32_t *seed, float p0[3], float 
     return vec3_dot(nn, nn) > min_area2 && vec3_normalise(nn);
 }
 
+// The squared height of scan point i above the plane (p0, nn).
+static float height_sq(const bins *b, uint32_t i, const float p0[3], const float nn[3]) {
+    float q[3] = {b->x[i] - p0[0], b->y[i] - p0[1], b->z[i] - p0[2]};
+    float d = vec3_dot(q, nn);
+    return d * d;
+}
+
 // The FIT_LQS_QUANTILE quantile of the squared heights above the plane (p0, nn) of every stride-th
 // subset point (wx as scratch), or `bound` itself when that quantile is not below it. The callers
-// keep only a quantile below their best so far: counting the squares below it tells, and most trials
-// then need no selection (the quantile, index kth, is below bound exactly when more than kth are).
+// keep only a quantile below their best so far: counting the squares below it tells (the quantile,
+// index kth, is below bound exactly when more than kth are), and the count stops as soon as the points
+// left could not make it more (most trials), so only a trial below bound fills and selects.
 static float quantile_of_squares(fit_state *st, const float p0[3], const float nn[3], uint32_t stride, float bound) {
     const bins *b = st->scan;
-    float *r2 = st->wx; // scratch (no template during the initialisation)
-    uint32_t k = 0, below = 0;
-    for (uint32_t j = 0; j < st->sub_n; j += stride) {
-        uint32_t i = st->sub_idx[j];
-        float q[3] = {b->x[i] - p0[0], b->y[i] - p0[1], b->z[i] - p0[2]};
-        float d = vec3_dot(q, nn);
-        r2[k++] = d * d;
-        below += d * d < bound ? 1u : 0u;
-    }
-    uint32_t kth = (uint32_t)(FIT_LQS_QUANTILE * (float)k);
+    uint32_t n = (st->sub_n + stride - 1u) / stride; // the points visited
+    uint32_t kth = (uint32_t)(FIT_LQS_QUANTILE * (float)n), below = 0, left = n;
+    for (uint32_t j = 0; j < st->sub_n && below + left > kth; j += stride, left--)
+        below += height_sq(b, st->sub_idx[j], p0, nn) < bound ? 1u : 0u;
     if (below <= kth) return bound;
+    float *r2 = st->wx; // scratch (no template during the initialisation)
+    uint32_t k = 0;
+    for (uint32_t j = 0; j < st->sub_n; j += stride) r2[k++] = height_sq(b, st->sub_idx[j], p0, nn);
     return select_nth(r2, k, kth);
 }
 
@@ -240,18 +245,22 @@ core_err base_plane_refine(fit_state *st, const fit_lqs *s) {
 }
 
 bool base_fit_quadric(fit_state *st, float q[6]) {
-    float A[6][7];
+    // Each row of the normal equations is padded to 8 columns (the 6 unknowns, the right-hand side,
+    // a 0), so its update is two 4-wide lanes the vectoriser takes whole: per element the same
+    // product (wgt f_r) f_c and the same sum as one at a time, so the same bits.
+    float A[6][8];
     for (uint32_t r = 0; r < 6u; r++)
-        for (uint32_t c = 0; c < 7u; c++) A[r][c] = 0.0f;
+        for (uint32_t c = 0; c < 8u; c++) A[r][c] = 0.0f;
     float s = 1.0f / fm_maxf(st->extent, 1e-30f); // normalise u, v for conditioning
     for (uint32_t j = 0; j < st->sub_n; j++) {
         float wgt = st->sub_c[j];
         if (!(wgt > 0.0f)) continue;
         float u = st->sub_u[j] * s, v = st->sub_v[j] * s;
-        float f[6] = {1.0f, u, v, u * u, u * v, v * v};
+        const float f[8] = {1.0f, u, v, u * u, u * v, v * v, st->sub_h[j], 0.0f};
+#pragma GCC unroll 6
         for (uint32_t r = 0; r < 6u; r++) {
-            for (uint32_t c = 0; c < 6u; c++) A[r][c] += wgt * f[r] * f[c];
-            A[r][6] += wgt * f[r] * st->sub_h[j];
+            float wf = wgt * f[r];
+            for (uint32_t c = 0; c < 8u; c++) A[r][c] += wf * f[c];
         }
     }
     for (uint32_t c = 0; c < 6u; c++) {
@@ -387,29 +396,51 @@ float base_robust_sigma(fit_state *st, float *median_out) {
 #define FIT_QUADRIC_POINTS_MIN 32u
 #define FIT_WIDEN_MAX 24u
 
-// Robust sigma of the residuals to q over the points with weight > 0 in mask (wx as scratch), floored
-// (float rounding of noise-free data; rounding of quantised heights).
-static float residual_sigma(fit_state *st, const float q[6], const float *mask) {
-    float *tmp = st->wx;
-    uint32_t k = 0;
-    for (uint32_t j = 0; j < st->sub_n; j++)
-        if (mask[j] > 0.0f) tmp[k++] = fm_absf(st->sub_h[j] - base_quad_at(q, st->sub_u[j], st->sub_v[j]));
+// The subset's residuals to the quadric q, into res (wz: initialisation scratch). Each round of the
+// reweighting takes its weights and its scale from one quadric's residuals: computed once per quadric.
+static void residuals(fit_state *st, const float q[6], float *res) {
+    for (uint32_t j = 0; j < st->sub_n; j++) res[j] = st->sub_h[j] - base_quad_at(q, st->sub_u[j], st->sub_v[j]);
+}
+
+// Robust sigma (1.4826 MAD about 0: residuals of a fitted surface have a median near 0) of the k
+// absolute residuals in wx, floored (float rounding of noise-free data; rounding of quantised heights).
+static float abs_residual_sigma(fit_state *st, uint32_t k) {
     if (k == 0u) return 0.0f;
-    float mad = select_nth(tmp, k, k / 2u); // residuals of a fitted surface have a median near 0
+    float mad = select_nth(st->wx, k, k / 2u);
     return fm_maxf(fm_maxf(1.4826f * mad, 1e-5f * st->extent), st->z_quant * FIT_INV_SQRT12);
 }
 
-// Tukey's biweight of the residuals to q at scale sg, times the prior mask, into sub_c; the count kept.
-static uint32_t biweights(fit_state *st, const float q[6], float sg, const float *mask) {
+// Robust sigma of the residuals res over the points with weight > 0 in mask (wx as scratch).
+static float residual_sigma(fit_state *st, const float *res, const float *mask) {
+    uint32_t k = 0;
+    for (uint32_t j = 0; j < st->sub_n; j++)
+        if (mask[j] > 0.0f) st->wx[k++] = fm_absf(res[j]);
+    return abs_residual_sigma(st, k);
+}
+
+// Tukey's biweight of the residuals res at scale sg, times the prior mask, into sub_c; the count kept.
+static uint32_t biweights(fit_state *st, const float *res, float sg, const float *mask) {
     float inv = 1.0f / (FIT_TUKEY_C * sg);
     uint32_t kept = 0;
     for (uint32_t j = 0; j < st->sub_n; j++) {
-        float r = (st->sub_h[j] - base_quad_at(q, st->sub_u[j], st->sub_v[j])) * inv;
+        float r = res[j] * inv;
         float t = 1.0f - r * r;
         st->sub_c[j] = mask[j] > 0.0f && t > 0.0f ? t * t : 0.0f;
         kept += st->sub_c[j] > 0.0f ? 1u : 0u;
     }
     return kept;
+}
+
+// residual_sigma over the points the biweights at scale sg keep (those biweights would give sub_c > 0:
+// masked, 1 - r^2 > 0; the weights themselves are not needed).
+static float kept_residual_sigma(fit_state *st, const float *res, float sg, const float *mask) {
+    float inv = 1.0f / (FIT_TUKEY_C * sg);
+    uint32_t k = 0;
+    for (uint32_t j = 0; j < st->sub_n; j++) {
+        float r = res[j] * inv, t = 1.0f - r * r;
+        if (mask[j] > 0.0f && t > 0.0f) st->wx[k++] = fm_absf(res[j]);
+    }
+    return abs_residual_sigma(st, k);
 }
 
 // A second start, at the robust scale of every masked point's residual to the start surface, when that
@@ -420,16 +451,17 @@ static uint32_t biweights(fit_state *st, const float q[6], float sg, const float
 #define FIT_IRLS_WIDE_ITERS 32u
 
 // The reweighting from q at scale *sg over the points of mask, FIT_IRLS_ITERS rounds at most: q and
-// *sg updated to the last fit. False when no quadric could be fitted.
-static bool reweight(fit_state *st, float q[6], float *sg, const float *mask) {
+// *sg updated to the last fit. False when no quadric could be fitted. res holds q's residuals at entry
+// and the last fit's at exit.
+static bool reweight(fit_state *st, float q[6], float *sg, const float *mask, float *res) {
     bool fitted = false;
     for (uint32_t it = 0; it < FIT_IRLS_ITERS; it++) {
         float qn[6];
-        if (biweights(st, q, *sg, mask) < FIT_QUADRIC_POINTS_MIN || !base_fit_quadric(st, qn)) break;
+        if (biweights(st, res, *sg, mask) < FIT_QUADRIC_POINTS_MIN || !base_fit_quadric(st, qn)) break;
         for (uint32_t k = 0; k < 6u; k++) q[k] = qn[k];
         fitted = true;
-        (void)biweights(st, q, *sg, mask);
-        float sn = residual_sigma(st, q, st->sub_c);
+        residuals(st, q, res);
+        float sn = kept_residual_sigma(st, res, *sg, mask);
         bool settled = sn > 0.95f * *sg && sn < 1.05f * *sg;
         *sg = sn;
         if (settled) break;
@@ -439,15 +471,33 @@ static bool reweight(fit_state *st, float q[6], float *sg, const float *mask) {
 
 // Graduated scale: weighted fits from q at scale *s, the scale shrinking by FIT_ANNEAL a round down to
 // s_min, then the reweighting from there (the robust sigma alone settles with a ridge inside the
-// weights when it starts wide). False when a round could not fit a quadric.
-static bool reweight_graduated(fit_state *st, float q[6], float *s, float s_min, const float *mask) {
+// weights when it starts wide). False when a round could not fit a quadric. res holds q's residuals
+// at entry, the last fit's at exit.
+static bool reweight_graduated(fit_state *st, float q[6], float *s, float s_min, const float *mask, float *res) {
     for (uint32_t it = 0; it < FIT_IRLS_WIDE_ITERS && *s > s_min; it++) {
         float qn[6];
-        if (biweights(st, q, *s, mask) < FIT_QUADRIC_POINTS_MIN || !base_fit_quadric(st, qn)) return false;
+        if (biweights(st, res, *s, mask) < FIT_QUADRIC_POINTS_MIN || !base_fit_quadric(st, qn)) return false;
         for (uint32_t k = 0; k < 6u; k++) q[k] = qn[k];
+        residuals(st, q, res);
         *s = fm_maxf(s_min, FIT_ANNEAL * *s);
     }
-    return reweight(st, q, s, mask);
+    return reweight(st, q, s, mask, res);
+}
+
+// The scale sg doubled until `want` masked points keep a biweight (FIT_WIDEN_MAX times at most): a
+// point keeps one at 2^w sg exactly when its square (res / (FIT_TUKEY_C sg))^2 is below 4^w (powers of
+// two scale the quotient and its square exactly), so the want-th smallest square tells w at once
+// (wx as scratch).
+static float widened_scale(fit_state *st, const float *res, float sg, const float *mask, uint32_t want) {
+    float *r2 = st->wx, inv = 1.0f / (FIT_TUKEY_C * sg);
+    uint32_t k = 0;
+    for (uint32_t j = 0; j < st->sub_n; j++) {
+        float r = res[j] * inv;
+        if (mask[j] > 0.0f) r2[k++] = r * r;
+    }
+    float m = k >= want ? select_nth(r2, k, want - 1u) : FIT_COST_INFEASIBLE, lim = 1.0f;
+    for (uint32_t w = 0; w < FIT_WIDEN_MAX && !(m < lim); w++) sg *= 2.0f, lim *= 4.0f;
+    return sg;
 }
 
 // The masked points within band of the quadric q.
@@ -460,6 +510,7 @@ static uint32_t within(const fit_state *st, const float q[6], float band, const 
 
 bool base_quadric_robust(fit_state *st, float q[6], float *sigma) {
     float *mask = st->wy; // the prior mask, kept while sub_c holds the weights
+    float *res = st->wz;  // the residuals to the current quadric
     for (uint32_t j = 0; j < st->sub_n; j++) mask[j] = st->sub_c[j] > 0.0f ? 1.0f : 0.0f;
     float sg = fm_maxf(*sigma, fm_maxf(1e-5f * st->extent, st->z_quant * FIT_INV_SQRT12));
     // A start scale too tight for this mask (the previous fit leaned on points now left out) keeps too
@@ -467,26 +518,36 @@ bool base_quadric_robust(fit_state *st, float q[6], float *sigma) {
     uint32_t prior = 0;
     for (uint32_t j = 0; j < st->sub_n; j++) prior += mask[j] > 0.0f ? 1u : 0u;
     uint32_t want = prior / 4u > FIT_QUADRIC_POINTS_MIN ? prior / 4u : FIT_QUADRIC_POINTS_MIN;
-    for (uint32_t w = 0; w < FIT_WIDEN_MAX && biweights(st, q, sg, mask) < want; w++) sg *= 2.0f;
-    float q_wide[6], s_wide = residual_sigma(st, q, mask);
+    residuals(st, q, res);
+    sg = widened_scale(st, res, sg, mask, want);
+    float q_wide[6], s_wide = residual_sigma(st, res, mask);
     for (uint32_t k = 0; k < 6u; k++) q_wide[k] = q[k];
     bool wide = s_wide > FIT_WIDE_START * sg;
     float s_start = sg;
-    bool fitted = reweight(st, q, &sg, mask);
+    bool fitted = reweight(st, q, &sg, mask, res);
     // The robust plane's scale is that of the flattest quarter of the scan: on a curved base whose sag
     // exceeds the ridge the rest of the base lies beyond every weight and the reweighting stays on that
     // quarter. Started from the scale of all the residuals it takes the whole base and narrows to its
     // inliers; the start that ends with more points within a few sigmas of its surface stays (across a
     // step's two levels the wide one ends between them, with fewer).
-    if (wide && reweight_graduated(st, q_wide, &s_wide, s_start, mask)) {
-        float band = FIT_LMEDS_K * fm_minf(sg, s_wide);
-        if (!fitted || within(st, q_wide, band, mask) > within(st, q, band, mask)) {
-            for (uint32_t k = 0; k < 6u; k++) q[k] = q_wide[k];
-            sg = s_wide;
-            fitted = true;
+    bool q_res = true; // res holds q's residuals
+    if (wide) {
+        residuals(st, q_wide, res);
+        q_res = false;
+        if (reweight_graduated(st, q_wide, &s_wide, s_start, mask, res)) {
+            float band = FIT_LMEDS_K * fm_minf(sg, s_wide);
+            if (!fitted || within(st, q_wide, band, mask) > within(st, q, band, mask)) {
+                for (uint32_t k = 0; k < 6u; k++) q[k] = q_wide[k];
+                sg = s_wide;
+                fitted = true;
+                q_res = true;
+            }
         }
     }
-    if (fitted) (void)biweights(st, q, sg, mask); // the weights of the surface kept
+    if (fitted) { // the weights of the surface kept
+        if (!q_res) residuals(st, q, res);
+        (void)biweights(st, res, sg, mask);
+    }
     *sigma = sg;
     return fitted;
 }

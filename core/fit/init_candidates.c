@@ -50,17 +50,16 @@ static void candidate_axis(const fit_state *st, const profile_geom *g, float c0,
     for (uint32_t k = 0; k < 3u; k++) out->normal[k] = nrm[k], out->dir[k] = dir[k];
 }
 
-// Builds the candidate for the profile extreme at bin kb (the profile for g must be current).
-static bool make_candidate(fit_state *st, const profile_geom *g, uint32_t kb, float base, float prom,
-                           fit_candidate *out) {
+// Builds the candidate for the profile extreme at bin kb (the profile for g must be current; cl, ch
+// the data's lateral limits, across_limits).
+static bool make_candidate(fit_state *st, const profile_geom *g, uint32_t kb, float base, float prom, float cl,
+                           float ch, fit_candidate *out) {
     float shift;
     float w0 = scan_profile_fwhm(st, g, kb, base, prom, &shift);
     if (!(w0 > 0.0f)) return false;
     float c0 = g->c_lo + ((float)kb + 0.5f + shift) * g->bw;
     float t_lo = 0.0f, t_hi = 0.0f;
     if (band_along(st, g, c0, fm_maxf(0.5f * w0, 1.5f * g->bw), &t_lo, &t_hi) < 4u) return false;
-    float cl, ch;
-    across_limits(st, g, &cl, &ch);
     float room = 2.0f * fm_minf(c0 - cl, ch - c0);
     float len = 0.8f * (t_hi - t_lo);
     if (!(len > 0.0f)) return false;
@@ -189,9 +188,11 @@ uint32_t cand_collect(fit_state *st, const profile_geom *g, float med, float sig
     st->steps = 0;
     extreme ex[FIT_CANDIDATES_MAX];
     uint32_t n = significant_extremes(st, g, med, sigma, ex);
+    float cl = 0.0f, ch = 0.0f; // the same for every extreme of this profile
+    if (n > 0u) across_limits(st, g, &cl, &ch);
     for (uint32_t i = 0; i < n; i++) { // most significant first: a duplicate is the weaker
         fit_candidate c;
-        if (!make_candidate(st, g, ex[i].k, med, ex[i].d, &c)) continue;
+        if (!make_candidate(st, g, ex[i].k, med, ex[i].d, cl, ch, &c)) continue;
         if (c.w0 < st->spacing) continue;       // a spike, not a ridge
         if (c.w0 > FIT_WIDE_MAX * st->extent) continue; // the base's own shape, not a ridge
         // The most significant extreme may be a ridge the scan's edge cuts; the others must be whole.
@@ -227,12 +228,13 @@ bool cand_is_feature(const fit_state *st, uint32_t i) {
 }
 
 void cand_tag_owners(fit_state *st, const profile_geom *g) {
-    for (uint32_t i = 0; i < st->cand_n; i++) st->cand_tag[i] = (uint8_t)i;
+    bool feature[FIT_CANDIDATES_MAX];
+    for (uint32_t i = 0; i < st->cand_n; i++) st->cand_tag[i] = (uint8_t)i, feature[i] = cand_is_feature(st, i);
     for (uint32_t j = 0; j < st->sub_n; j++) {
         int8_t owner = -1;
         float best = FIT_COST_INFEASIBLE, c = scan_across(st, g, j);
         for (uint32_t i = 0; i < st->cand_n; i++) {
-            if (!cand_is_feature(st, i)) continue; // a noise extreme owns nothing
+            if (!feature[i]) continue; // a noise extreme owns nothing
             float d = fm_absf(c - st->cand_across[i]);
             if (d < FIT_OWN_W * st->cand[i].w0 && d < best) best = d, owner = (int8_t)i;
         }

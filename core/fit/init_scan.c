@@ -19,15 +19,28 @@ float scan_along(const fit_state *st, const profile_geom *g, uint32_t j) {
     return g->ct * st->sub_u[j] + g->sn * st->sub_v[j];
 }
 
+// The bin coordinate (across - c_lo) / bw of every subset point into f: a pass of its own, apart from
+// the binning's scatter, in blocks of 4 the vectoriser takes whole (per point the operations of
+// scan_across in its order: the same bits).
+static void bin_coords(const fit_state *st, const profile_geom *g, float *f) {
+    float inv = 1.0f / g->bw, ns = -g->sn, ct = g->ct, lo = g->c_lo;
+    uint32_t n = st->sub_n, n4 = n & ~3u;
+    for (uint32_t j = 0; j < n4; j += 4u)
+        for (uint32_t i = 0; i < 4u; i++) f[j + i] = (ns * st->sub_u[j + i] + ct * st->sub_v[j + i] - lo) * inv;
+    for (uint32_t j = n4; j < n; j++) f[j] = (scan_across(st, g, j) - lo) * inv;
+}
+
 uint32_t scan_profile_bin(fit_state *st, const profile_geom *g, uint32_t stride) {
     for (uint32_t k = 0; k < g->nb; k++) {
         st->prof_sum[k] = 0.0f, st->prof_cnt[k] = 0.0f;
         st->prof_max[k] = -FIT_COST_INFEASIBLE, st->prof_min[k] = FIT_COST_INFEASIBLE;
     }
-    float inv = 1.0f / g->bw;
+    float *fc = st->wx; // initialisation scratch
+    bin_coords(st, g, fc);
+    float nb = (float)g->nb;
     for (uint32_t j = 0; j < st->sub_n; j += stride) {
-        float f = (scan_across(st, g, j) - g->c_lo) * inv;
-        if (!(f >= 0.0f) || f >= (float)g->nb) continue;
+        float f = fc[j];
+        if (!(f >= 0.0f) || f >= nb) continue;
         uint32_t k = (uint32_t)f;
         float h = st->sub_h[j];
         st->prof_sum[k] += h, st->prof_cnt[k] += 1.0f;

@@ -20,7 +20,7 @@ float scan_across(const fit_state *st, const profile_geom *g, uint32_t j);
 float scan_along(const fit_state *st, const profile_geom *g, uint32_t j);
 // Bins every stride-th subset point's sub_h across g into prof_sum / prof_cnt (trimmed: the extreme
 // on each side dropped once a bin holds 5 points) and prof_mean (smoothed means, empty bins filled
-// from a neighbour). Returns the filled bin count.
+// from a neighbour), wx as scratch. Returns the filled bin count.
 uint32_t scan_profile_bin(fit_state *st, const profile_geom *g, uint32_t stride);
 // Median of the filled bins' trimmed means; 0 when none is filled.
 float scan_profile_median(fit_state *st, uint32_t nb);
