@@ -50,13 +50,17 @@ static int calib_cmp(const void *a, const void *b) {
     return x < y ? -1 : x > y;
 }
 
-// 1.4826 times the median absolute deviation of e[0..n-1] from their median (sorts e).
+// The median of e[0..n-1] (sorts e).
+static double calib_median(double *e, int n) {
+    qsort(e, (size_t)n, sizeof *e, calib_cmp);
+    return n % 2 ? e[n / 2] : 0.5 * (e[n / 2 - 1] + e[n / 2]);
+}
+
+// 1.4826 times the median absolute deviation of e[0..n-1] from their median (overwrites e).
 static double calib_mad(double *e, int n) {
-    qsort(e, (size_t)n, sizeof *e, calib_cmp);
-    double med = n % 2 ? e[n / 2] : 0.5 * (e[n / 2 - 1] + e[n / 2]);
+    double med = calib_median(e, n);
     for (int i = 0; i < n; i++) e[i] = fabs(e[i] - med);
-    qsort(e, (size_t)n, sizeof *e, calib_cmp);
-    return 1.4826 * (n % 2 ? e[n / 2] : 0.5 * (e[n / 2 - 1] + e[n / 2]));
+    return 1.4826 * calib_median(e, n);
 }
 
 // Scan i of the set made and fitted automatically: its errors in *e, the fit in *r. Returns 0, -1 when
@@ -113,17 +117,19 @@ static int calib_run(synth_scanner scanner, double noise, double grid, int n, ca
 
 // The noise's own part of the mean error: each seed's scan fitted noise-free and at `noise`, the same
 // part, pose and sampling, so the template family's own misfit of the profile (the noise-free bias)
-// cancels in each pair and the difference is what the noise adds. Mean and standard error of the
+// cancels in each pair and the difference is what the noise adds. Mean, standard error and median of the
 // paired differences of h and w over n seeds (<= CALIB_N_MAX); returns 0, or -1 when a scan could not
 // be made or a fit failed.
 typedef struct calib_noise_part {
     int n;
     double dh, dw;       // mean of (noisy error - noise-free error), mm
     double dh_se, dw_se; // its standard error, mm
+    double dh_med, dw_med; // their median, mm: a mean far from it is carried by a few seeds
 } calib_noise_part;
 
 static int calib_noise_run(synth_scanner scanner, double noise, double grid, int n, calib_noise_part *o) {
     double sh = 0, sw = 0, sh2 = 0, sw2 = 0;
+    static double eh[CALIB_N_MAX], ew[CALIB_N_MAX];
     if (n < 2 || n > CALIB_N_MAX) return -1;
     for (int i = 0; i < n; i++) {
         fh_err clean, noisy;
@@ -132,9 +138,11 @@ static int calib_noise_run(synth_scanner scanner, double noise, double grid, int
             return -1;
         double dh = noisy.dh - clean.dh, dw = noisy.dw - clean.dw;
         sh += dh, sw += dw, sh2 += dh * dh, sw2 += dw * dw;
+        eh[i] = dh, ew[i] = dw;
     }
     o->n = n;
     o->dh = sh / n, o->dw = sw / n;
+    o->dh_med = calib_median(eh, n), o->dw_med = calib_median(ew, n);
     o->dh_se = sqrt((sh2 - n * o->dh * o->dh) / (n - 1) / n), o->dw_se = sqrt((sw2 - n * o->dw * o->dw) / (n - 1) / n);
     return 0;
 }
@@ -178,13 +186,14 @@ static calib_verdict calib_judge(const char *label, double noise, const calib_st
 static void calib_judge_noise(const char *label, double noise, const calib_noise_part *o, double h_true, double w_true,
                               int *h_ok, int *w_ok) {
     const double m[2] = {o->dh, o->dw}, se[2] = {o->dh_se, o->dw_se}, truth[2] = {h_true, w_true};
+    const double med[2] = {o->dh_med, o->dw_med};
     int ok[2];
     for (int k = 0; k < 2; k++) {
         ok[k] = calib_bias_ok(m[k], se[k] > 0 ? m[k] / se[k] : 0.0, truth[k]);
         printf("  gate %-5s noise %.2f %c, the noise's part (paired with noise-free, %d seeds): mean error %+.5f mm ="
-               " %+.2f se = %+.3f %% %s (3 se or 0.1 %%)\n",
+               " %+.2f se = %+.3f %% %s (3 se or 0.1 %%); median %+.3f %%\n",
                label, noise, k ? 'w' : 'h', o->n, m[k], se[k] > 0 ? m[k] / se[k] : 0.0, 100.0 * m[k] / truth[k],
-               ok[k] ? "PASS" : "FAIL");
+               ok[k] ? "PASS" : "FAIL", 100.0 * med[k] / truth[k]);
     }
     *h_ok = ok[0], *w_ok = ok[1];
 }

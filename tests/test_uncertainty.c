@@ -21,6 +21,21 @@
 //   leaves probe h +0.29 % (2.5 se), w -0.24 % (1.5 se); laser h +0.17 % (1.9 se), w +0.51 % (2.4 se;
 //   +0.32 % with orthogonal residuals: the laser's noise, along the camera ray, differs between the
 //   lit flanks, which one eps does not describe).
+//   The laser's w (bench_uncertainty, 0.2 mm: the noise's part +0.54 %, 3.5 se, on its 100 seeds; +0.30 %, 2.6 se,
+//   median +0.31 %, on 256), measured with the noise-free scan's points plus parts of their noise: the noise along
+//   the ridge alone moves w by +0.03 %, along the normal alone +0.22 %, across it alone +0.37 %, across and along
+//   the normal without the part along the ridge -0.06 % (100 seeds each, 1 se about 0.15 %). The synthetic
+//   scanner's camera turns with the table, so in the ridge's frame the ray's across part changes sign across the
+//   ridge (cov(across, normal) +0.35 sigma^2 on the base left of it, -0.35 right, 0 on the crest, mixed by
+//   occlusion near the feet): a single tilt per region does not hold there, and a term odd in g' (variance 1 - 2 b
+//   g' + eps g'^2) would fit b = 0: the measured -2 g' cov_yz lowers both flanks' height variance alike, an even
+//   part, which eps has. What biases w is the data's mean height at a measured across position, not the weights:
+//   E[z | y] - g(y) = var_y g''/2 + (p'/p) (g' var_y - cov_yz) (p the points' density across), measured +0.013 mm
+//   at the feet, -0.005 on the crest, +0.006 on the base beside the feet. Tried and not kept: subtracting the
+//   curvature part var_y g''/2 from the height residual (var_y = eps times the variance along the normal): w's
+//   noise part +0.30 -> +0.22 % but h's +0.19 -> +0.34 % (5.8 se, 256 seeds), one across variance being too large
+//   for the crest and too small for the feet; the density part needs the per-point ray, which an xyz scan does not
+//   carry.
 //   Tried and not kept: a corrected score taking each point's expected noise square off (probe h
 //   +0.38 %, but a 17 %-noise scene's w +12 %, test_fit_robust class7_noise, and a corpus case past its
 //   limit); Sampson's d / sqrt(c^2 + eps (1 - c^2)) (probe h +0.55 %, laser +0.32 %: an orthogonal
@@ -64,7 +79,7 @@ static void laser_calibrated(void) { calibrated(SYNTH_SCANNER_LASER, "laser", 0.
 // The noise's own part of the mean error at 0.2 mm, paired with the noise-free fits: the issue's
 // figure (3 standard errors or 0.1 %) for h and w.
 static void noise_unbiased(synth_scanner scanner, const char *label, double grid) {
-    calib_noise_part o = {0, 0.0, 0.0, 0.0, 0.0};
+    calib_noise_part o = {0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
     CHECK(calib_noise_run(scanner, 0.2, grid, CALIB_N, &o) == 0);
     int h_ok = 0, w_ok = 0;
     calib_judge_noise(label, 0.2, &o, CALIB_H, CALIB_W, &h_ok, &w_ok);
