@@ -4,6 +4,9 @@
 #ifndef TESTS_CORPUS_H
 #define TESTS_CORPUS_H
 
+// Fits per memory case; its time is their median (corpus_fit.c).
+#define CORPUS_TIME_RUNS 3
+
 #include <stddef.h>                 // size_t
 #include "sim/synth/synth.h"        // synth_truth
 #include "sim/synth/synth_corpus.h" // synth_corpus_case
@@ -21,7 +24,7 @@ typedef struct corpus_fit {
     double M, h_sigma, w_sigma;
     double noise;                // the fit's noise estimate (memory path), else -1
     double spacing;              // the fit's point spacing estimate (memory path), else -1
-    double fit_ms;               // the fit (memory) or the whole `ridgefit fit` run (file: read + fit)
+    double fit_ms;               // the fit (memory: median of CORPUS_TIME_RUNS) or the whole `ridgefit fit` run (file: read + fit)
     int via_file;
 } corpus_fit;
 

@@ -1,9 +1,10 @@
 // One corpus case through the fit: in memory exactly as sim/cli/cmd_fit.c drives the core (the same
 // option parser, config, bins and slices), or through a file and the `ridgefit fit --json` binary
 // itself, so the host reader (units, big files) is on the path too.
+#include <stdbool.h>                // bool
 #include <stdio.h>                  // popen, snprintf
 #include <stdlib.h>                 // malloc, free, strtod
-#include <string.h>                 // strstr, strncpy
+#include <string.h>                 // strstr, strncpy, memcmp
 #include <unistd.h>                 // unlink
 #include "core/bins.h"              // bins_build_cloud
 #include "core/cloud.h"             // cloud_append
@@ -26,6 +27,22 @@ static uint64_t now_us(void *ctx) {
 static void fail(corpus_fit *out, corpus_status st, const char *why) {
     out->status = st;
     snprintf(out->why, sizeof out->why, "%s", why);
+}
+
+// Whether two fits of the same points reported the same pose, shape and distances, bit for bit.
+static bool same_result(const fit_result *a, const fit_result *b) {
+    float va[13] = {a->h, a->w, a->M, a->H, a->h_sigma, a->w_sigma}, vb[13] = {b->h, b->w, b->M, b->H, b->h_sigma,
+                                                                              b->w_sigma};
+    for (int k = 0; k < 3; k++) va[6 + k] = a->axis_point[k], vb[6 + k] = b->axis_point[k];
+    for (int k = 0; k < 3; k++) va[9 + k] = a->normal[k], vb[9 + k] = b->normal[k];
+    va[12] = (float)a->evaluations, vb[12] = (float)b->evaluations;
+    return a->stop == b->stop && memcmp(va, vb, sizeof va) == 0;
+}
+
+_Static_assert(CORPUS_TIME_RUNS == 3, "median3 takes the median of three");
+static double median3(const double v[CORPUS_TIME_RUNS]) {
+    double lo = v[0] < v[1] ? v[0] : v[1], hi = v[0] < v[1] ? v[1] : v[0];
+    return v[2] < lo ? lo : v[2] > hi ? hi : v[2];
 }
 
 // The fit options a user of this scan would give: the probe and ball, and --start when pointing.
@@ -59,15 +76,26 @@ static void fit_memory(const synth_corpus_case *c, const synth_truth *t, const d
     fit_options_to_config(&fo, &cfg);
     for (int k = 0; k < 3; k++) cfg.origin[k] = cf_cloud.origin[k];
     cfg.now_us = now_us;
-    uint64_t t0 = now_us(NULL);
-    e = fit_begin(&cf_state, &cfg, &b);
-    int st = e;
-    if (e == CORE_OK)
-        do st = fit_step(&cf_state, 256u);
-        while (st == FIT_RUNNING);
-    out->fit_ms = (double)(now_us(NULL) - t0) / 1000.0;
-    fit_result r;
-    fit_get_result(&cf_state, &r);
+    // The fit runs CORPUS_TIME_RUNS times on the same bins and its time is the median: one sample per
+    // case let any interruption of this shared machine set the slowest-fit gates. The repeats must
+    // agree bit for bit (the fit keeps no state between fits), so they test reproducibility too.
+    double ms[CORPUS_TIME_RUNS];
+    fit_result r, first = {0};
+    int st = CORE_OK;
+    for (int run = 0; run < CORPUS_TIME_RUNS; run++) {
+        uint64_t t0 = now_us(NULL);
+        e = fit_begin(&cf_state, &cfg, &b);
+        st = e;
+        if (e == CORE_OK)
+            do st = fit_step(&cf_state, 256u);
+            while (st == FIT_RUNNING);
+        ms[run] = (double)(now_us(NULL) - t0) / 1000.0;
+        fit_get_result(&cf_state, &r);
+        if (run == 0) first = r;
+        else if (!same_result(&first, &r))
+            return fail(out, CORPUS_ERROR, "corpus: a repeated fit of the same points gave different numbers");
+    }
+    out->fit_ms = median3(ms);
     if (st == CORE_ERR_NO_RIDGE)
         return fail(out, CORPUS_REFUSED, r.no_ridge_why ? r.no_ridge_why : "nothing stands out of the base surface's noise");
     if (st != CORE_OK) return fail(out, CORPUS_ERROR, core_err_str((core_err)st));
