@@ -1,10 +1,10 @@
 // `make corpus`: generates every case of the acceptance corpus (sim/synth/synth_corpus.h), fits it, judges
 // it against its truth and prints the tables and gates (tests/corpus/README.md).
-//   corpus [--seed S] [--only TEXT] [--ridgefit PATH] [--csv FILE] [--verbose] [--list]
+//   corpus [--seed S] [--only TEXT] [--ridgefit PATH] [--csv FILE] [--runs N] [--verbose] [--list]
 // Exits 0 when every case ran (missed gates are reported, not failed: the corpus measures the fit),
 // 2 for bad options or when a case could not be generated.
 #include <stdio.h>               // printf, fprintf
-#include <stdlib.h>              // malloc, free, strtoull
+#include <stdlib.h>              // malloc, free, strtoull, strtol
 #include <string.h>              // strcmp, strstr
 #include <unistd.h>              // rmdir
 #include "tests/corpus/corpus.h" // corpus_fit_case
@@ -12,11 +12,11 @@
 typedef struct run_opts {
     uint64_t seed;
     const char *only, *ridgefit, *csv;
-    int verbose, list;
+    int runs, verbose, list;
 } run_opts;
 
 static int parse(int argc, char **argv, run_opts *o) {
-    *o = (run_opts){.seed = SYNTH_CORPUS_SEED, .ridgefit = "build/ridgefit"};
+    *o = (run_opts){.seed = SYNTH_CORPUS_SEED, .ridgefit = "build/ridgefit", .runs = CORPUS_RUNS_DEFAULT};
     for (int i = 1; i < argc; i++) {
         const char *a = argv[i], *v = i + 1 < argc ? argv[i + 1] : NULL;
         if (!strcmp(a, "--verbose")) o->verbose = 1;
@@ -25,8 +25,16 @@ static int parse(int argc, char **argv, run_opts *o) {
         else if (v && !strcmp(a, "--only")) o->only = argv[++i];
         else if (v && !strcmp(a, "--ridgefit")) o->ridgefit = argv[++i];
         else if (v && !strcmp(a, "--csv")) o->csv = argv[++i];
-        else {
-            fprintf(stderr, "usage: corpus [--seed S] [--only TEXT] [--ridgefit PATH] [--csv FILE] [--verbose] [--list]\n");
+        else if (v && !strcmp(a, "--runs")) {
+            char *end;
+            long r = strtol(argv[++i], &end, 10);
+            if (*end || r < 1 || r > CORPUS_RUNS_MAX) {
+                fprintf(stderr, "corpus: --runs takes 1 to %d fits per memory case, not '%s'\n", CORPUS_RUNS_MAX, argv[i]);
+                return -1;
+            }
+            o->runs = (int)r;
+        } else {
+            fprintf(stderr, "usage: corpus [--seed S] [--only TEXT] [--ridgefit PATH] [--csv FILE] [--runs N] [--verbose] [--list]\n");
             return -1;
         }
     }
@@ -56,7 +64,7 @@ static int run_case(const synth_corpus_case *c, const run_opts *o, const char *t
         double cov = c->negative ? 0.0 : synth_corpus_covered_len(&t, x, y, z, n);
         corpus_fit r;
         corpus_check k;
-        corpus_fit_case(c, &t, x, y, z, n, o->ridgefit, tmp, &r);
+        corpus_fit_case(c, &t, x, y, z, n, o->runs, o->ridgefit, tmp, &r);
         corpus_verdict v = corpus_judge(c, &t, &r, &k);
         corpus_stats_add(c, &t, n, cov, &r, v, &k);
         if (csv) csv_row(csv, c, &t, n, cov, &r, v, &k);

@@ -4,8 +4,10 @@
 #ifndef TESTS_CORPUS_H
 #define TESTS_CORPUS_H
 
-// Fits per memory case; its time is their median (corpus_fit.c).
-#define CORPUS_TIME_RUNS 3
+// Fits per memory case by default (--runs N, 1 to CORPUS_RUNS_MAX); its time is their median
+// (corpus_fit.c). --runs 1 for instruction counts under callgrind.
+#define CORPUS_RUNS_DEFAULT 3
+#define CORPUS_RUNS_MAX 9
 
 #include <stddef.h>                 // size_t
 #include "sim/synth/synth.h"        // synth_truth
@@ -24,15 +26,16 @@ typedef struct corpus_fit {
     double M, h_sigma, w_sigma;
     double noise;                // the fit's noise estimate (memory path), else -1
     double spacing;              // the fit's point spacing estimate (memory path), else -1
-    double fit_ms;               // the fit (memory: median of CORPUS_TIME_RUNS) or the whole `ridgefit fit` run (file: read + fit)
+    double fit_ms;               // the fit (memory: the median of its runs) or the whole `ridgefit fit` run (file: read + fit)
     int via_file;
 } corpus_fit;
 
 // Fits the n points of case c (scanner frame, mm) as `ridgefit fit` would: in memory through the
-// same options and core calls, or (c->io a file, or more points than the core holds) by writing the
-// points to a file in tmpdir (in metres for SYNTH_CORPUS_FILE_M) and running `ridgefit --json`.
+// same options and core calls, runs times (1 to CORPUS_RUNS_MAX), or (c->io a file, or more points than
+// the core holds) once, by writing the points to a file in tmpdir (in metres for SYNTH_CORPUS_FILE_M)
+// and running `ridgefit --json`.
 void corpus_fit_case(const synth_corpus_case *c, const synth_truth *t, const double *x, const double *y,
-                     const double *z, size_t n, const char *ridgefit, const char *tmpdir, corpus_fit *out);
+                     const double *z, size_t n, int runs, const char *ridgefit, const char *tmpdir, corpus_fit *out);
 
 // The verdict on one case (see README.md): the result classes of the table. V_WRONG: an ok whose axis,
 // direction or normal is off (another ridge, or none); V_INEXACT: the right place but h or w off.

@@ -39,10 +39,14 @@ static bool same_result(const fit_result *a, const fit_result *b) {
     return a->stop == b->stop && memcmp(va, vb, sizeof va) == 0;
 }
 
-_Static_assert(CORPUS_TIME_RUNS == 3, "median3 takes the median of three");
-static double median3(const double v[CORPUS_TIME_RUNS]) {
-    double lo = v[0] < v[1] ? v[0] : v[1], hi = v[0] < v[1] ? v[1] : v[0];
-    return v[2] < lo ? lo : v[2] > hi ? hi : v[2];
+// The median of v[0..n-1] (n >= 1; sorts v).
+static double median_of(double *v, int n) {
+    for (int i = 1; i < n; i++)
+        for (int j = i; j > 0 && v[j] < v[j - 1]; j--) {
+            double t = v[j];
+            v[j] = v[j - 1], v[j - 1] = t;
+        }
+    return 0.5 * (v[(n - 1) / 2] + v[n / 2]);
 }
 
 // The fit options a user of this scan would give: the probe and ball, and --start when pointing.
@@ -60,7 +64,7 @@ static int options(const synth_corpus_case *c, const synth_truth *t, fit_options
 }
 
 static void fit_memory(const synth_corpus_case *c, const synth_truth *t, const double *x, const double *y,
-                       const double *z, size_t n, corpus_fit *out) {
+                       const double *z, size_t n, int runs, corpus_fit *out) {
     fit_options fo;
     if (options(c, t, &fo)) return fail(out, CORPUS_ERROR, "corpus: bad fit options");
     cloud_reset(&cf_cloud);
@@ -76,13 +80,13 @@ static void fit_memory(const synth_corpus_case *c, const synth_truth *t, const d
     fit_options_to_config(&fo, &cfg);
     for (int k = 0; k < 3; k++) cfg.origin[k] = cf_cloud.origin[k];
     cfg.now_us = now_us;
-    // The fit runs CORPUS_TIME_RUNS times on the same bins and its time is the median: one sample per
-    // case let any interruption of this shared machine set the slowest-fit gates. The repeats must
-    // agree bit for bit (the fit keeps no state between fits), so they test reproducibility too.
-    double ms[CORPUS_TIME_RUNS];
+    // The fit runs `runs` times on the same bins and its time is the median: one sample per case let
+    // any interruption of a shared machine set the slowest-fit gates. The repeats must agree bit for
+    // bit (the fit keeps no state between fits), so they test reproducibility too.
+    double ms[CORPUS_RUNS_MAX];
     fit_result r, first = {0};
     int st = CORE_OK;
-    for (int run = 0; run < CORPUS_TIME_RUNS; run++) {
+    for (int run = 0; run < runs; run++) {
         uint64_t t0 = now_us(NULL);
         e = fit_begin(&cf_state, &cfg, &b);
         st = e;
@@ -95,7 +99,7 @@ static void fit_memory(const synth_corpus_case *c, const synth_truth *t, const d
         else if (!same_result(&first, &r))
             return fail(out, CORPUS_ERROR, "corpus: a repeated fit of the same points gave different numbers");
     }
-    out->fit_ms = median3(ms);
+    out->fit_ms = median_of(ms, runs);
     if (st == CORE_ERR_NO_RIDGE)
         return fail(out, CORPUS_REFUSED, r.no_ridge_why ? r.no_ridge_why : "nothing stands out of the base surface's noise");
     if (st != CORE_OK) return fail(out, CORPUS_ERROR, core_err_str((core_err)st));
@@ -200,11 +204,11 @@ static void fit_file(const synth_corpus_case *c, const synth_truth *t, const dou
 }
 
 void corpus_fit_case(const synth_corpus_case *c, const synth_truth *t, const double *x, const double *y,
-                     const double *z, size_t n, const char *ridgefit, const char *tmpdir, corpus_fit *out) {
+                     const double *z, size_t n, int runs, const char *ridgefit, const char *tmpdir, corpus_fit *out) {
     memset(out, 0, sizeof *out);
     out->noise = -1.0;
     out->spacing = -1.0;
     out->via_file = c->io != SYNTH_CORPUS_MEMORY || n > CLOUD_POINTS_MAX;
     if (out->via_file) fit_file(c, t, x, y, z, n, ridgefit, tmpdir, out);
-    else fit_memory(c, t, x, y, z, n, out);
+    else fit_memory(c, t, x, y, z, n, runs < 1 ? 1 : runs > CORPUS_RUNS_MAX ? CORPUS_RUNS_MAX : runs, out);
 }
