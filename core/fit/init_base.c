@@ -56,6 +56,10 @@ void base_project_subset(fit_state *st) {
     }
 }
 
+// Points of a block: the loops over points that vectorise run over blocks of this fixed count (the
+// vectoriser takes a fixed count whole, without a remainder loop), the remainder one by one.
+#define FIT_INIT_BLOCK 16u
+
 // Deterministic pseudo-random index in [0, n) (a 32-bit LCG: the same scan gives the same plane).
 static uint32_t lcg_next(uint32_t *state, uint32_t n) {
     *state = *state * 1664525u + 1013904223u;
@@ -96,29 +100,59 @@ static bool trial_plane(const fit_state *st, uint32_t *seed, float p0[3], float 
     return vec3_dot(nn, nn) > min_area2 && vec3_normalise(nn);
 }
 
-// The squared height of scan point i above the plane (p0, nn).
-static float height_sq(const bins *b, uint32_t i, const float p0[3], const float nn[3]) {
-    float q[3] = {b->x[i] - p0[0], b->y[i] - p0[1], b->z[i] - p0[2]};
+// The trial planes' points: every stride-th subset point, copied contiguous (x in wy, y in wz, z in wx:
+// initialisation scratch) so the scoring reads them in blocks; their count, FIT_LMEDS_POINTS at most
+// (stride = ceil(sub_n / FIT_LMEDS_POINTS)). The squares of a trial go to scratch.
+_Static_assert(FIT_LMEDS_POINTS <= FIT_WORK_POINTS_MAX && FIT_LMEDS_POINTS <= TEMPLATE_POINTS_MAX,
+               "the trial planes' points and their squares fit the scratch arrays");
+static uint32_t lqs_points(fit_state *st) {
+    const bins *b = st->scan;
+    uint32_t stride = (st->sub_n + FIT_LMEDS_POINTS - 1u) / FIT_LMEDS_POINTS, n = 0;
+    for (uint32_t j = 0; j < st->sub_n; j += stride, n++) {
+        uint32_t i = st->sub_idx[j];
+        st->wy[n] = b->x[i], st->wz[n] = b->y[i], st->wx[n] = b->z[i];
+    }
+    return n;
+}
+
+// The squared height above the plane (p0, nn) of trial point j (lqs_points).
+static float trial_square(const fit_state *st, uint32_t j, const float p0[3], const float nn[3]) {
+    float q[3] = {st->wy[j] - p0[0], st->wz[j] - p0[1], st->wx[j] - p0[2]};
     float d = vec3_dot(q, nn);
     return d * d;
 }
 
-// The FIT_LQS_QUANTILE quantile of the squared heights above the plane (p0, nn) of every stride-th
-// subset point (wx as scratch), or `bound` itself when that quantile is not below it. The callers
-// keep only a quantile below their best so far: counting the squares below it tells (the quantile,
-// index kth, is below bound exactly when more than kth are), and the count stops as soon as the points
-// left could not make it more (most trials), so only a trial below bound fills and selects.
-static float quantile_of_squares(fit_state *st, const float p0[3], const float nn[3], uint32_t stride, float bound) {
-    const bins *b = st->scan;
-    uint32_t n = (st->sub_n + stride - 1u) / stride; // the points visited
-    uint32_t kth = (uint32_t)(FIT_LQS_QUANTILE * (float)n), below = 0, left = n;
-    for (uint32_t j = 0; j < st->sub_n && below + left > kth; j += stride, left--)
-        below += height_sq(b, st->sub_idx[j], p0, nn) < bound ? 1u : 0u;
+// The squares of FIT_INIT_BLOCK trial points (coordinates x, y, z) above the plane (p, n) into r2, and
+// how many are below bound: a fixed count over arrays that do not overlap, which the vectoriser takes
+// whole (the operations of trial_square per point, in its order: the same bits).
+static uint32_t block_below(const float *restrict x, const float *restrict y, const float *restrict z,
+                            float *restrict r2, const float p[3], const float n[3], float bound) {
+    const float p0 = p[0], p1 = p[1], p2 = p[2], n0 = n[0], n1 = n[1], n2 = n[2];
+    uint32_t below = 0;
+    for (uint32_t i = 0; i < FIT_INIT_BLOCK; i++) {
+        float d = (x[i] - p0) * n0 + (y[i] - p1) * n1 + (z[i] - p2) * n2;
+        r2[i] = d * d;
+        below += r2[i] < bound ? 1u : 0u;
+    }
+    return below;
+}
+
+// The FIT_LQS_QUANTILE quantile of the squared heights above the plane (p0, nn) of the n trial points
+// (lqs_points), or `bound` itself when that quantile is not below it. The callers keep only a
+// quantile below their best so far: counting the squares below it tells (the quantile, index kth, is
+// below bound exactly when more than kth are), and the count stops as soon as the points left could
+// not make it more (most trials), so only a trial below bound selects. The count goes by blocks.
+static float quantile_of_squares(fit_state *st, uint32_t n, const float p0[3], const float nn[3], float bound) {
+    uint32_t kth = (uint32_t)(FIT_LQS_QUANTILE * (float)n), below = 0, j = 0;
+    for (; j + FIT_INIT_BLOCK <= n && below + (n - j) > kth; j += FIT_INIT_BLOCK)
+        below += block_below(st->wy + j, st->wz + j, st->wx + j, st->scratch + j, p0, nn, bound);
+    if (below + (n - j) <= kth) return bound;
+    for (; j < n; j++) {
+        st->scratch[j] = trial_square(st, j, p0, nn);
+        below += st->scratch[j] < bound ? 1u : 0u;
+    }
     if (below <= kth) return bound;
-    float *r2 = st->wx; // scratch (no template during the initialisation)
-    uint32_t k = 0;
-    for (uint32_t j = 0; j < st->sub_n; j += stride) r2[k++] = height_sq(b, st->sub_idx[j], p0, nn);
-    return select_nth(r2, k, kth);
+    return select_nth(st->scratch, n, kth);
 }
 
 // The frame of the plane with unit normal n at offset off (n . p = off): plane_u made orthogonal to n,
@@ -144,11 +178,11 @@ void base_lqs_start(fit_lqs *s) {
 }
 
 void base_lqs_trials(fit_state *st, fit_lqs *s, uint32_t trials) {
-    uint32_t stride = (st->sub_n + FIT_LMEDS_POINTS - 1u) / FIT_LMEDS_POINTS;
+    uint32_t n = lqs_points(st);
     for (uint32_t t = 0; t < trials; t++) {
         float p0[3], nn[3];
         if (!trial_plane(st, &s->seed, p0, nn)) continue;
-        float q = quantile_of_squares(st, p0, nn, stride, s->best);
+        float q = quantile_of_squares(st, n, p0, nn, s->best);
         if (!(q < s->best)) continue;
         s->best = q;
         for (uint32_t k = 0; k < 3u; k++) s->best_n[k] = nn[k], s->best_p[k] = p0[k];
@@ -191,10 +225,10 @@ static core_err refit_plane(fit_state *st, float off, float *sig) {
 // Trial offsets of the plane with a given normal (heights of deterministic pseudo-random points).
 #define FIT_OFFSET_TRIALS 64u
 
-// The offset (n . p) of the plane with unit normal n whose every-stride-th subset points' heights
-// have the smallest FIT_LQS_QUANTILE quantile of squares, through one of FIT_OFFSET_TRIALS points; that
-// quantile returned, the offset in *off.
-static float best_offset(fit_state *st, const float n[3], uint32_t stride, float *off) {
+// The offset (n . p) of the plane with unit normal n whose trial points' (lqs_points, np of them)
+// heights have the smallest FIT_LQS_QUANTILE quantile of squares, through one of FIT_OFFSET_TRIALS
+// subset points; that quantile returned, the offset in *off.
+static float best_offset(fit_state *st, const float n[3], uint32_t np, float *off) {
     const bins *b = st->scan;
     float best = FIT_COST_INFEASIBLE;
     uint32_t seed = 0x9E3779B9u;
@@ -202,7 +236,7 @@ static float best_offset(fit_state *st, const float n[3], uint32_t stride, float
     for (uint32_t t = 0; t < FIT_OFFSET_TRIALS; t++) {
         uint32_t i = st->sub_idx[lcg_next(&seed, st->sub_n)];
         float p0[3] = {b->x[i], b->y[i], b->z[i]};
-        float q = quantile_of_squares(st, p0, n, stride, best);
+        float q = quantile_of_squares(st, np, p0, n, best);
         if (q < best) best = q, *off = vec3_dot(p0, n);
     }
     return best;
@@ -231,10 +265,10 @@ core_err base_plane_refine(fit_state *st, const fit_lqs *s) {
     // The scan's own principal plane competes on the same quantile: random triples seldom fall on
     // both narrow strips of base a tight crop leaves beside its ridge, where the flank's plane may be
     // the densest triple's; the principal plane of a crop centred on its ridge is the base's.
-    uint32_t stride = (st->sub_n + FIT_LMEDS_POINTS - 1u) / FIT_LMEDS_POINTS;
+    uint32_t np = lqs_points(st);
     float found_off, pca_off, found_n[3] = {st->plane_n[0], st->plane_n[1], st->plane_n[2]};
-    float found_q = best_offset(st, found_n, stride, &found_off);
-    float pca_q = best_offset(st, pca_n, stride, &pca_off);
+    float found_q = best_offset(st, found_n, np, &found_off);
+    float pca_q = best_offset(st, pca_n, np, &pca_off);
     if (pca_q < found_q) {
         frame_from_normal(st, pca_n, pca_off);
         base_project_subset(st);
@@ -396,10 +430,23 @@ float base_robust_sigma(fit_state *st, float *median_out) {
 #define FIT_QUADRIC_POINTS_MIN 32u
 #define FIT_WIDEN_MAX 24u
 
-// The subset's residuals to the quadric q, into res (wz: initialisation scratch). Each round of the
-// reweighting takes its weights and its scale from one quadric's residuals: computed once per quadric.
+// FIT_INIT_BLOCK residuals h - q(u, v) into res, over arrays that do not overlap: the vectoriser takes
+// the block whole (per point the operations of base_quad_at in its order: the same bits).
+static void block_residuals(const float *restrict u, const float *restrict v, const float *restrict h,
+                            float *restrict res, const float q[6]) {
+    const float q0 = q[0], q1 = q[1], q2 = q[2], q3 = q[3], q4 = q[4], q5 = q[5];
+    for (uint32_t i = 0; i < FIT_INIT_BLOCK; i++)
+        res[i] = h[i] - (q0 + q1 * u[i] + q2 * v[i] + q3 * u[i] * u[i] + q4 * u[i] * v[i] + q5 * v[i] * v[i]);
+}
+
+// The subset's residuals to the quadric q, into res (wz: initialisation scratch), by blocks. Each round
+// of the reweighting takes its weights and its scale from one quadric's residuals: computed once per
+// quadric.
 static void residuals(fit_state *st, const float q[6], float *res) {
-    for (uint32_t j = 0; j < st->sub_n; j++) res[j] = st->sub_h[j] - base_quad_at(q, st->sub_u[j], st->sub_v[j]);
+    uint32_t j = 0;
+    for (; j + FIT_INIT_BLOCK <= st->sub_n; j += FIT_INIT_BLOCK)
+        block_residuals(st->sub_u + j, st->sub_v + j, st->sub_h + j, res + j, q);
+    for (; j < st->sub_n; j++) res[j] = st->sub_h[j] - base_quad_at(q, st->sub_u[j], st->sub_v[j]);
 }
 
 // Robust sigma (1.4826 MAD about 0: residuals of a fitted surface have a median near 0) of the k
