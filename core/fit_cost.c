@@ -320,11 +320,17 @@ static inline float segment_slope2(const fit_profile *pf, uint32_t k) {
     return ez * ez < FIT_LS_SLOPE2_MAX * ey * ey ? ez * ez / (ey * ey) : FIT_LS_SLOPE2_MAX;
 }
 
-// g'^2 at vertex k: the mean of its two segments'; 0 on the flat ends (the weight leaves the base
-// continuously).
-static inline float vertex_slope2(const fit_profile *pf, uint32_t k) {
-    if (k == 0u || k + 1u >= pf->n || !(pf->y[k] > pf->flat_lo && pf->y[k] < pf->flat_hi)) return 0.0f;
-    return 0.5f * (segment_slope2(pf, k - 1u) + segment_slope2(pf, k));
+// Whether vertex k is an inner one on the bump, where g'^2 is the mean of its two segments'; 0 on
+// the flat ends (the weight leaves the base continuously).
+static inline bool vertex_sloped(const fit_profile *pf, uint32_t k) {
+    return k > 0u && k + 1u < pf->n && pf->y[k] > pf->flat_lo && pf->y[k] < pf->flat_hi;
+}
+
+// g'^2 at the two vertices of segment k (*s0 at k, *s1 at k + 1), segment k's own computed once.
+static inline void segment_vertex_slope2(const fit_profile *pf, uint32_t k, float *s0, float *s1) {
+    float sk = segment_slope2(pf, k);
+    *s0 = vertex_sloped(pf, k) ? 0.5f * (segment_slope2(pf, k - 1u) + sk) : 0.0f;
+    *s1 = vertex_sloped(pf, k + 1u) ? 0.5f * (sk + segment_slope2(pf, k + 1u)) : 0.0f;
 }
 
 // The weighted residual (z - g(y)) / sqrt(1 + eps g'(y)^2) at (y, z) on *pf (signed: + above the
@@ -339,7 +345,9 @@ static float ls_residual(const fit_state *st, const fit_profile *pf, float y, fl
     float ey = pf->ey[k];
     if (!(ey > 0.0f)) return z - pf->z[k];
     float t = fm_clampf((y - pf->y[k]) / ey, 0.0f, 1.0f), slope = pf->ez[k] / ey, eps = st->ls_eps;
-    float q0 = 1.0f + eps * vertex_slope2(pf, k), q1 = 1.0f + eps * vertex_slope2(pf, k + 1u);
+    float g0, g1;
+    segment_vertex_slope2(pf, k, &g0, &g1);
+    float q0 = 1.0f + eps * g0, q1 = 1.0f + eps * g1;
     float q = q0 + t * (q1 - q0), s = 1.0f / fm_sqrtf(q), v = z - (pf->z[k] + t * pf->ez[k]);
     *gz = s;
     *gy = -slope * s - 0.5f * v * ((q1 - q0) / ey) * s * s * s;
