@@ -9,7 +9,7 @@
 //  5. the runs: the chosen candidate and its neighbours in yaw, then the others (init_start.c).
 // Each as steps of about one evaluation's work (fit_init_auto_step), so fit_step runs them in slices.
 #include "fit_init.h"        // fit_init_scale, fit_init_auto_start, fit_init_auto_step
-#include "init_base.h"       // base_lqs_trials, base_plane_refine, base_quadric_robust, base_quad_at, base_z_quantum, base_runs_cross_curvature
+#include "init_base.h"       // base_lqs_trials, base_plane_refine, base_quadric_robust, base_heights_above, base_z_quantum, base_runs_cross_curvature
 #include "init_candidates.h" // cand_collect, cand_select_feature
 #include "init_scale.h"      // scale_measure
 #include "init_scan.h"       // scan_angles_part, scan_profile_bin, scan_local_noise, scan_profile_median
@@ -55,7 +55,7 @@ static float fit_base(fit_state *st, const profile_geom *g) {
         for (uint32_t k = 0; k < 6u; k++) st->quad[k] = 0.0f;
         st->quad_sigma = st->noise_plane;
     }
-    for (uint32_t j = 0; j < st->sub_n; j++) st->sub_h[j] -= base_quad_at(st->quad, st->sub_u[j], st->sub_v[j]);
+    base_heights_above(st, st->quad);
     return fitted ? sigma : 0.0f;
 }
 

@@ -22,8 +22,10 @@ core_err base_pca_frame(fit_state *st, bool use_keep) {
         uint32_t i = st->sub_idx[j];
         float d[3] = {b->x[i] - c[0], b->y[i] - c[1], b->z[i] - c[2]};
         for (uint32_t r = 0; r < 3u; r++)
-            for (uint32_t q = 0; q < 3u; q++) C[r * 3u + q] += d[r] * d[q];
+            for (uint32_t q = r; q < 3u; q++) C[r * 3u + q] += d[r] * d[q];
     }
+    // d[r] d[q] and d[q] d[r] are the same product (and so the same sums): the lower half mirrors.
+    C[3] = C[1], C[6] = C[2], C[7] = C[5];
     for (uint32_t k = 0; k < 9u; k++) C[k] /= (float)cnt;
     float val[3], V[9];
     core_err e = geom_eigen_sym3(C, val, V);
@@ -447,6 +449,11 @@ static void residuals(fit_state *st, const float q[6], float *res) {
     for (; j + FIT_INIT_BLOCK <= st->sub_n; j += FIT_INIT_BLOCK)
         block_residuals(st->sub_u + j, st->sub_v + j, st->sub_h + j, res + j, q);
     for (; j < st->sub_n; j++) res[j] = st->sub_h[j] - base_quad_at(q, st->sub_u[j], st->sub_v[j]);
+}
+
+void base_heights_above(fit_state *st, const float q[6]) {
+    residuals(st, q, st->wz);
+    for (uint32_t j = 0; j < st->sub_n; j++) st->sub_h[j] = st->wz[j];
 }
 
 // Robust sigma (1.4826 MAD about 0: residuals of a fitted surface have a median near 0) of the k

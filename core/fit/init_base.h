@@ -48,6 +48,8 @@ bool base_fit_quadric(fit_state *st, float q[6]);
 bool base_quadric_robust(fit_state *st, float q[6], float *sigma);
 // The quadric q at (u, v).
 float base_quad_at(const float q[6], float u, float v);
+// sub_h made the heights above the quadric q: sub_h - base_quad_at(q, sub_u, sub_v) (wz as scratch).
+void base_heights_above(fit_state *st, const float q[6]);
 // The base quadric's (st->quad) normal curvature along direction d (stored frame): the second
 // derivative of its height along d's in-plane part, made unit (0 when d is along plane_n).
 float base_quad_curvature(const fit_state *st, const float d[3]);
