@@ -515,50 +515,6 @@ BINS_OUT_OF_LINE static void bins_search(const bins *b, bins_q *s, int32_t fx, i
     }
 }
 
-// Squared distances from q to the BINS_WINDOW points from a into d, and their minimum (vectorised
-// like bins_windows).
-static inline float bins_window_d2(const bins *b, uint32_t a, float qx, float qy, float qz, float d[BINS_WINDOW]) {
-    const float *xa = b->x + a, *ya = b->y + a, *za = b->z + a;
-    for (uint32_t k = 0u; k < BINS_WINDOW; k++) {
-        const float dx = xa[k] - qx, dy = ya[k] - qy, dz = za[k] - qz;
-        d[k] = dx * dx + dy * dy + dz * dz;
-    }
-    float f[BINS_WINDOW / 2u];
-    for (uint32_t k = 0u; k < BINS_WINDOW / 2u; k++)
-        f[k] = d[BINS_WINDOW / 2u + k] < d[k] ? d[BINS_WINDOW / 2u + k] : d[k];
-    return fm_minf(fm_minf(f[0], f[1]), fm_minf(f[2], f[3]));
-}
-
-// Squared distance from q to the nearest of the BINS_WINDOW points from a.
-static inline float bins_window_min(const bins *b, uint32_t a, float qx, float qy, float qz) {
-    float d[BINS_WINDOW];
-    return bins_window_d2(b, a, qx, qy, qz, d);
-}
-
-// The rest of a block run past its window, [i0, i1) (i1 <= n), for anything closer than *best2:
-// BINS_WINDOW points at a time as the windows are, not point by point (on coverage/8 of the corpus,
-// a 2,563-point region, nearly every query of the fit had a tail on both runs, 6 points on average;
-// scanned one by one they were 5 % of the fit's instructions). A chunk may reach past i1 into the
-// next cells' points, or start earlier at the store's end (n >= BINS_WINDOW on a block grid): a
-// superset of the run, so the search stays exact (any point found is a real one, and the block's end
-// test and the general search after it hold for any real point's distance). Bounded: at most
-// (i1 - i0) / BINS_WINDOW + 1 chunks.
-static inline void bins_tail(const bins *b, uint32_t i0, uint32_t i1, float qx, float qy, float qz, float *best2,
-                             uint32_t *bi) {
-    const uint32_t last = b->n - BINS_WINDOW;
-    for (uint32_t i = i0; i < i1; i += BINS_WINDOW) {
-        const uint32_t a = i < last ? i : last;
-        float d[BINS_WINDOW];
-        const float m = bins_window_d2(b, a, qx, qy, qz, d);
-        if (m < *best2) {
-            uint32_t k = 0u;
-            while (k + 1u < BINS_WINDOW && d[k] != m) k++; // m is some d[k]
-            *best2 = m;
-            *bi = a + k;
-        }
-    }
-}
-
 static BINS_INLINE float bins_query(const bins *b, float qx, float qy, float qz, float r_max, uint32_t *hint) {
     CORE_ASSERT(b != 0 && b->n > 0u && b->cell_start != 0);
     const float nonfinite = (qx - qx) + (qy - qy) + (qz - qz); // 0, or NaN if any coordinate is not finite
@@ -599,8 +555,8 @@ static BINS_INLINE float bins_query(const bins *b, float qx, float qy, float qz,
         const bool nearer = m < best2;
         bi = nearer ? BINS_IN_WINDOW : bi;
         best2 = nearer ? m : best2;
-        if (e0 > w0 + BINS_WINDOW) bins_tail(b, w0 + BINS_WINDOW, e0, qx, qy, qz, &best2, &bi);
-        if (e1 > w1 + BINS_WINDOW) bins_tail(b, w1 + BINS_WINDOW, e1, qx, qy, qz, &best2, &bi);
+        if (e0 > w0 + BINS_WINDOW) bins_scan(b, w0 + BINS_WINDOW, e0, qx, qy, qz, &best2, &bi);
+        if (e1 > w1 + BINS_WINDOW) bins_scan(b, w1 + BINS_WINDOW, e1, qx, qy, qz, &best2, &bi);
         // Room to the block's faces in cells; a face on the grid's edge has nothing beyond it.
         const float fxf = (float)fx, fyf = (float)fy;
         const float rx = fm_minf(fx > 0 ? gx - fxf : BINS_INF, fx + 2 < nx ? fxf + 2.0f - gx : BINS_INF);
@@ -623,6 +579,20 @@ static BINS_INLINE float bins_query(const bins *b, float qx, float qy, float qz,
     if (bi == BINS_NO_HINT) return capped ? r_max : fm_sqrtf(best2);
     if (hint) *hint = bi;
     return fm_sqrtf(best2);
+}
+
+// Squared distance from q to the nearest of the BINS_WINDOW points from a (vectorised like bins_windows).
+static inline float bins_window_min(const bins *b, uint32_t a, float qx, float qy, float qz) {
+    const float *xa = b->x + a, *ya = b->y + a, *za = b->z + a;
+    float d[BINS_WINDOW];
+    for (uint32_t k = 0u; k < BINS_WINDOW; k++) {
+        const float dx = xa[k] - qx, dy = ya[k] - qy, dz = za[k] - qz;
+        d[k] = dx * dx + dy * dy + dz * dz;
+    }
+    float f[BINS_WINDOW / 2u];
+    for (uint32_t k = 0u; k < BINS_WINDOW / 2u; k++)
+        f[k] = d[BINS_WINDOW / 2u + k] < d[k] ? d[BINS_WINDOW / 2u + k] : d[k];
+    return fm_minf(fm_minf(f[0], f[1]), fm_minf(f[2], f[3]));
 }
 
 // Safe radius in steps for a nearest-other distance d (quantised down, and shrunk by 2^-12 more,
