@@ -94,6 +94,22 @@ static void hold_fullness(fit_minimiser *mn) {
     }
 }
 
+// Bisections of the fullness's step towards the a-over-w bound: 2^-24 of the step, below a float's
+// resolution of the fullness (|s| <= 1).
+#define FIT_LM_PROJECT_MAX 24u
+
+// The fullness on the segment from s_ok (feasible: a >= ridge_a_over_w_min(s_ok) w) towards s_want
+// nearest s_want that keeps a >= ridge_a_over_w_min(s) w, by bisection (the feasible end kept).
+static float project_fullness(float a, float w, float s_ok, float s_want) {
+    float lo = 0.0f, hi = 1.0f; // fractions of the step: lo feasible, hi not
+    for (uint32_t i = 0; i < FIT_LM_PROJECT_MAX; i++) {
+        float t = 0.5f * (lo + hi);
+        if (a >= ridge_a_over_w_min(s_ok + t * (s_want - s_ok)) * w) lo = t;
+        else hi = t;
+    }
+    return s_ok + lo * (s_want - s_ok);
+}
+
 // One evaluation; its outcome (FIT_LM_GO_ON, FIT_LM_CONVERGED or FIT_LM_HAND_OVER) in *out.
 static core_err lm_iterate(fit_state *st, fit_lm_outcome *out) {
     fit_minimiser *mn = &st->mn;
@@ -147,15 +163,21 @@ static core_err lm_iterate(fit_state *st, fit_lm_outcome *out) {
     // ridge_a_over_w_min(s) w (ridge.h). A step past that bound is infeasible at every damping along
     // the same direction, so damping alone shrank every parameter's step to nothing (coverage/14 of
     // the corpus: eight passes at lambda up to 2e3, then a pattern search of 170 evaluations doing LM's
-    // work). The trial keeps the fullness where it is instead, and w too when it would still cross the
-    // bound (v satisfies it), and moves the others. Only such trials change: corpus seed 2026,
-    // coverage/14 480 -> 306 evaluations, 9 more cases 1-9 fewer, every verdict as before.
+    // work). The trial keeps w where it is when the bound would be crossed even at the current
+    // fullness, and moves the fullness as far towards its step as the bound lets it (project_fullness).
+    // Holding the fullness where it was instead froze it for the whole stage whenever its step pointed
+    // at the bound: LM then "converged" with the others and the pattern search after it did the
+    // fullness's work at 1.5 tolerances, doubling (coverage/29 of the corpus, from a stage 3 that
+    // skipped converged parameters: a fullness step of -0.67 wanted on every pass, none taken, LM's
+    // end at 1.9 times the cost the pattern search then reached, 181 evaluations, most of the gain
+    // the fullness's). On main's stages, callgrind fit_begin+fit_step: coverage/8 158.0 -> 138.3 M,
+    // /14 116.4 -> 103.2, but /29 142.9 -> 149.7 (7 LM passes instead of 2: with the fullness at the
+    // bound w is pinned too, and each pass spends a refused trial); corpus verdicts as before.
     if (trial[FIT_A] < ridge_a_over_w_min(trial[FIT_S]) * trial[FIT_W]) {
+        if (trial[FIT_A] < ridge_a_over_w_min(mn->v[FIT_S]) * trial[FIT_W]) trial[FIT_W] = mn->v[FIT_W];
+        trial[FIT_S] = project_fullness(trial[FIT_A], trial[FIT_W], mn->v[FIT_S], trial[FIT_S]);
         small = true;
         moved = false;
-        trial[FIT_S] = mn->v[FIT_S];
-        float amin = ridge_a_over_w_min(trial[FIT_S]);
-        if (trial[FIT_A] < amin * trial[FIT_W]) trial[FIT_W] = mn->v[FIT_W];
         for (uint32_t k = 0; k < np; k++) {
             uint32_t p = mn->lm_idx[k];
             small &= fm_absf(trial[p] - mn->v[p]) < mn->tol[p];
