@@ -51,6 +51,9 @@ typedef struct corpus_check {
 corpus_verdict corpus_judge(const synth_corpus_case *c, const synth_truth *t, const corpus_fit *f, corpus_check *k);
 
 // Accumulates one case and prints the tables at the end.
+// The median of v[0..n-1] (sorts v; 0 when n is 0).
+double corpus_median(double *v, unsigned n);
+
 void corpus_stats_add(const synth_corpus_case *c, const synth_truth *t, size_t points, double covered_len,
                       const corpus_fit *f, corpus_verdict v, const corpus_check *k);
 // Prints the tables; returns the number of gates failed.

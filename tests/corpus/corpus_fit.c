@@ -2,6 +2,7 @@
 // option parser, config, bins and slices), or through a file and the `ridgefit fit --json` binary
 // itself, so the host reader (units, big files) is on the path too.
 #include <stdbool.h>                // bool
+#include <stddef.h>                 // offsetof
 #include <stdio.h>                  // popen, snprintf
 #include <stdlib.h>                 // malloc, free, strtod
 #include <string.h>                 // strstr, strncpy, memcmp
@@ -30,23 +31,15 @@ static void fail(corpus_fit *out, corpus_status st, const char *why) {
 }
 
 // Whether two fits of the same points reported the same pose, shape and distances, bit for bit.
+static bool same_floats(const float *a, const float *b, size_t n) { return memcmp(a, b, n * sizeof *a) == 0; }
+_Static_assert(offsetof(fit_result, w_sigma) == offsetof(fit_result, h) + 3u * sizeof(float) &&
+                   offsetof(fit_result, H) == offsetof(fit_result, M) + sizeof(float),
+               "h, w, h_sigma, w_sigma and M, H lie next to each other");
 static bool same_result(const fit_result *a, const fit_result *b) {
-    float va[13] = {a->h, a->w, a->M, a->H, a->h_sigma, a->w_sigma}, vb[13] = {b->h, b->w, b->M, b->H, b->h_sigma,
-                                                                              b->w_sigma};
-    for (int k = 0; k < 3; k++) va[6 + k] = a->axis_point[k], vb[6 + k] = b->axis_point[k];
-    for (int k = 0; k < 3; k++) va[9 + k] = a->normal[k], vb[9 + k] = b->normal[k];
-    va[12] = (float)a->evaluations, vb[12] = (float)b->evaluations;
-    return a->stop == b->stop && memcmp(va, vb, sizeof va) == 0;
-}
-
-// The median of v[0..n-1] (n >= 1; sorts v).
-static double median_of(double *v, int n) {
-    for (int i = 1; i < n; i++)
-        for (int j = i; j > 0 && v[j] < v[j - 1]; j--) {
-            double t = v[j];
-            v[j] = v[j - 1], v[j - 1] = t;
-        }
-    return 0.5 * (v[(n - 1) / 2] + v[n / 2]);
+    return a->stop == b->stop && a->evaluations == b->evaluations &&
+           same_floats(&a->h, &b->h, 4) && // h, w, h_sigma, w_sigma
+           same_floats(a->axis_point, b->axis_point, 3) && same_floats(a->normal, b->normal, 3) &&
+           same_floats(&a->M, &b->M, 2); // M, H
 }
 
 // The fit options a user of this scan would give: the probe and ball, and --start when pointing.
@@ -99,7 +92,7 @@ static void fit_memory(const synth_corpus_case *c, const synth_truth *t, const d
         else if (!same_result(&first, &r))
             return fail(out, CORPUS_ERROR, "corpus: a repeated fit of the same points gave different numbers");
     }
-    out->fit_ms = median_of(ms, runs);
+    out->fit_ms = corpus_median(ms, (unsigned)runs);
     if (st == CORE_ERR_NO_RIDGE)
         return fail(out, CORPUS_REFUSED, r.no_ridge_why ? r.no_ridge_why : "nothing stands out of the base surface's noise");
     if (st != CORE_OK) return fail(out, CORPUS_ERROR, core_err_str((core_err)st));

@@ -115,7 +115,7 @@ static int cmp_double(const void *a, const void *b) {
     return (x > y) - (x < y);
 }
 
-static double median(double *v, unsigned n) {
+double corpus_median(double *v, unsigned n) {
     if (!n) return 0.0;
     qsort(v, n, sizeof *v, cmp_double);
     return n % 2u ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
@@ -173,8 +173,8 @@ int corpus_stats_print(void) {
     printf("\naccuracy over successes (mm):\n  %-20s %5s %12s %12s\n", "scanner", "n", "median |dh|", "median |dw|");
     double mdh[SC_COUNT], mdw[SC_COUNT];
     for (int s = 0; s < SC_COUNT; s++) {
-        mdh[s] = median(acc_dh[s], nacc[s]);
-        mdw[s] = median(acc_dw[s], nacc[s]);
+        mdh[s] = corpus_median(acc_dh[s], nacc[s]);
+        mdw[s] = corpus_median(acc_dw[s], nacc[s]);
         printf("  %-20s %5u %12.4f %12.4f\n", sc_name[s], nacc[s], mdh[s], mdw[s]);
     }
     printf("\nplausibility of the %u ok results: M > %.0f x noise (sigma and 0.38 x spacing combined): %u (noise unknown: %u); "
@@ -185,7 +185,7 @@ int corpus_stats_print(void) {
         for (int pc = 0; pc < PC_COUNT; pc++)
             if (ntimes[file][pc])
                 printf("  %-16s %-6s %5u %9.1f %9.1f\n", pc_name[pc], file ? "file" : "memory", ntimes[file][pc],
-                       median(times[file][pc], ntimes[file][pc]), max_of(times[file][pc], ntimes[file][pc]));
+                       corpus_median(times[file][pc], ntimes[file][pc]), max_of(times[file][pc], ntimes[file][pc]));
     int failed = 0;
     double sr = tot.covered ? (double)tot.covered_success / tot.covered : 0.0;
     printf("\n");
