@@ -5,7 +5,7 @@
 // 2 for bad options or when a case could not be generated.
 #include <stdio.h>               // printf, fprintf
 #include <stdlib.h>              // malloc, free, strtoull, strtol
-#include <string.h>              // strcmp, strstr
+#include <string.h>              // strcmp, strncmp, strlen, strstr
 #include <unistd.h>              // rmdir
 #include "tests/corpus/corpus.h" // corpus_fit_case
 
@@ -81,6 +81,15 @@ static int run_case(const synth_corpus_case *c, const run_opts *o, const char *t
     return rc;
 }
 
+// --only TEXT picks every case whose name contains TEXT; "coverage/2=" picks coverage/2 alone, not /20-/29
+// as well, so that one case's instructions can be counted.
+static int name_matches(const char *name, const char *only)
+{
+    size_t n = strlen(only);
+    if (n && only[n - 1] == '=') return strlen(name) == n - 1 && !strncmp(name, only, n - 1);
+    return strstr(name, only) != NULL;
+}
+
 int main(int argc, char **argv) {
     run_opts o;
     if (parse(argc, argv, &o)) return 2;
@@ -98,7 +107,7 @@ int main(int argc, char **argv) {
     for (size_t i = 0; i < total; i++) {
         synth_corpus_case c;
         synth_corpus_get(i, o.seed, &c);
-        if (o.only && !strstr(c.name, o.only)) continue;
+        if (o.only && !name_matches(c.name, o.only)) continue;
         if (o.list) {
             printf("%-16s %-6s points <= %zu%s%s\n", c.name, synth_scanner_name(c.spec.scanner), synth_points_max(&c.spec),
                    c.negative ? " negative" : "", c.io == SYNTH_CORPUS_FILE_M ? " (file in m)" : "");
