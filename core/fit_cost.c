@@ -675,11 +675,28 @@ static bool feasible(const fit_state *st, const float v[FIT_PARAMS_MAX], pose *p
     return true;
 }
 
+// The subset's points over each flank zone, whoever's band they lie in, and those in other candidates'
+// bands. The footprint list leaves the latter out, so a flank another band claimed (the low side of a
+// step, read as a groove beside this "ridge") looked as empty as one in the scanner's shadow.
+static void flank_columns(const fit_state *st, const footprint_frame *f, const pose *ps, float w, fit_evidence *ev) {
+    for (uint32_t k = 0; k < 2u; k++) ev->flank_column[k] = ev->flank_claimed[k] = 0u;
+    for (uint32_t j = 0; j < st->sub_n; j++) {
+        float l[3], ly, lz;
+        if (!footprint_local(f, ps, st->scan, st->sub_idx[j], l, &ly, &lz)) continue;
+        float ay = fm_absf(ly);
+        if (ay < FIT_ZONE_FLANK_LO * w || ay > FIT_ZONE_FLANK_HI * w) continue;
+        uint32_t side = ly < 0.0f ? 0u : 1u;
+        ev->flank_column[side] += 1u;
+        if (st->owner >= 0 && st->sub_owner[j] >= 0 && st->sub_owner[j] != st->owner) ev->flank_claimed[side] += 1u;
+    }
+}
+
 core_err fit_footprint_evidence(fit_state *st, const float v[FIT_PARAMS_MAX], fit_evidence *ev) {
     for (uint32_t k = 0; k < 4u; k++) ev->zone[k] = 0;
     ev->base_level[0] = ev->base_level[1] = 0.0f;
     ev->base_across[0] = ev->base_across[1] = 0.0f;
     ev->neighbours = 0;
+    for (uint32_t k = 0; k < 2u; k++) ev->flank_column[k] = ev->flank_claimed[k] = 0u;
     ev->ms_feature = ev->ms_base = -1.0f;
     ev->count = 0;
     pose ps;
@@ -707,6 +724,7 @@ core_err fit_footprint_evidence(fit_state *st, const float v[FIT_PARAMS_MAX], fi
     }
     ev->count = count;
     ev->neighbours = st->fp_owned;
+    flank_columns(st, &f, &ps, w, ev);
     for (uint32_t k = 0; k < 2u; k++) {
         float n = (float)ev->zone[2u * k];
         ev->base_level[k] = n > 0.0f ? level[k] / n : 0.0f;

@@ -128,6 +128,9 @@ typedef struct fit_evidence {
     float base_level[2]; // mean local z of the base zones' points [y<0, y>0] (0 when empty)
     float base_across[2]; // their mean local y (0 when empty): the lever arm of a level difference
     uint32_t neighbours; // points near the footprint left out as other candidates' bands (AUTO)
+    uint32_t flank_column[2];  // subset points over each flank zone [y<0, y>0], whoever's band they lie in
+    uint32_t flank_claimed[2]; // those of them in other candidates' bands: a flank the scanner did not see
+                               // has none, one that another band claimed has them
 } fit_evidence;
 
 // A starting point for one run.

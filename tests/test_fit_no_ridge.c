@@ -2,7 +2,8 @@
 // from one the data do not fix, on the uncertainties fit_cov.c reports: a clean fit's small sigma passes,
 // the undetermined value (sigma = |w|, or a determined h sigma of half the width) is refused with its
 // reason, and an undetermined h alone (its sigma = |h|, e.g. a flat objective in h) is not; a template
-// whose base sides stand at different heights over their lever arm (a wrong normal) is refused.
+// whose base sides stand at different heights over their lever arm (a wrong normal) is refused; a thin
+// flank passes as occluded only when no other candidate's band holds points over it.
 // (That a clean fit's sigma is small in the first place: test_uncertainty's clean_short_ridge_determined.)
 // Method: one plausible automatic fit's measures (a 1.5 x 4 ridge, both flanks and base sides level, the
 // figures of test_fit_robust's noise-free "8 mm of a 4 mm wide ridge"), then one field changed at a time.
@@ -13,7 +14,8 @@
 static no_ridge_in clean_ridge(void) {
     no_ridge_in in = {
         .ev = {.ms_feature = 1e-6f, .ms_base = 0.2f, .count = 365, .zone = {100, 80, 100, 80},
-               .base_level = {0.0f, 0.0f}, .base_across = {-7.0f, 7.0f}, .neighbours = 0},
+               .base_level = {0.0f, 0.0f}, .base_across = {-7.0f, 7.0f}, .neighbours = 0,
+               .flank_column = {80, 80}, .flank_claimed = {0, 0}},
         .measured = true, .h = 1.503f, .w = 4.004f, .h_sigma = 0.0018f, .w_sigma = 0.0057f,
         .h_determined = true, .rms_fp = 0.001f, .M_trim = 0.19f, .noise = 0.0004f, .spacing = 0.5f,
         .extent = 24.0f, .zspan = 1.6f, .feature = FIT_FEATURE_RIDGE, .automatic = true,
@@ -70,10 +72,27 @@ static void template_leaning_on_base_refused(void) {
     CHECK(reason_has(&in, "leans on the base"));
 }
 
+// One flank with 4 points against 80 (share 0.05), the base level on both sides: a wall in the
+// scanner's shadow when its column is empty of anyone's points; refused when another candidate's band
+// holds the points there (seed 11's neg_step/5: the low side of a 0.3 mm step, claimed as a groove,
+// left the "ridge" on the step's edge one flank, and it was reported as h 0.15 w 5.2).
+static void thin_flank_occluded_or_claimed(void) {
+    no_ridge_in in = clean_ridge();
+    in.ev.zone[3] = 4, in.ev.flank_column[1] = 4;
+    CHECK(fit_no_ridge_reason(&in) == NULL); // occluded: reported
+    in.ev.flank_column[1] = 84, in.ev.flank_claimed[1] = 80;
+    CHECK(reason_has(&in, "points of another feature"));
+    in.ev.flank_claimed[1] = 11; // under 0.15 of the fuller column (84): still read as unseen
+    CHECK(fit_no_ridge_reason(&in) == NULL);
+    in.ev.flank_claimed[1] = 13;
+    CHECK(reason_has(&in, "points of another feature"));
+}
+
 int main(void) {
     RUN(clean_fit_reported);
     RUN(undetermined_width_refused);
     RUN(undetermined_height);
     RUN(template_leaning_on_base_refused);
+    RUN(thin_flank_occluded_or_claimed);
     CHECK_EXIT();
 }

@@ -28,6 +28,15 @@ static bool base_both_sides_level(const no_ridge_in *in) {
     return fm_absf(ev->base_level[0] - ev->base_level[1]) <= tol;
 }
 
+// The thinner flank's points are not in another candidate's band (within FIT_ZONE_SHARE_MIN of the
+// fuller flank's column): the scanner did not see it (occlusion), rather than another band (the low
+// side of a step, read as a groove) claiming them.
+static bool thin_flank_unseen(const fit_evidence *ev) {
+    uint32_t thin = ev->zone[1] < ev->zone[3] ? 0u : 1u;
+    float most = (float)(ev->flank_column[0] > ev->flank_column[1] ? ev->flank_column[0] : ev->flank_column[1]);
+    return (float)ev->flank_claimed[thin] < FIT_ZONE_SHARE_MIN * most;
+}
+
 // The shape of a ridge or groove: both flanks seen, or one thinned by occlusion with the base level
 // on both sides; and some base beside it.
 static const char *shape_reason(const no_ridge_in *in) {
@@ -37,7 +46,11 @@ static const char *shape_reason(const no_ridge_in *in) {
     for (uint32_t k = 1; k < 4u; k += 2u)
         if (ev->zone[k] < FIT_ZONE_POINTS_MIN || (float)ev->zone[k] < FIT_ZONE_SHARE_MIN * (float)flank_most)
             flanks = false;
-    if (!flanks && !(flank_most >= FIT_ZONE_POINTS_MIN && base_both_sides_level(in)))
+    bool level = !flanks && flank_most >= FIT_ZONE_POINTS_MIN && base_both_sides_level(in);
+    if (level && !thin_flank_unseen(ev))
+        return "no ridge shape: one flank is missing where the scan has points of another feature (a step or an "
+               "edge beside it; crop the scan to the feature, or give --start)";
+    if (!flanks && !level)
         return "no ridge shape: one flank is missing and the base is not level on both sides (a step or an "
                "edge; scan across the whole feature)";
     // Neighbouring ridges may take the place of the base beside it (ridges 1.5 w apart leave none).
