@@ -675,6 +675,9 @@ static bool feasible(const fit_state *st, const float v[FIT_PARAMS_MAX], pose *p
     return true;
 }
 
+// The evidence's residual cap, as a fraction of |h| (fit_footprint_evidence).
+#define FIT_EXPLAIN_CAP_H 0.5f
+
 core_err fit_footprint_evidence(fit_state *st, const float v[FIT_PARAMS_MAX], fit_evidence *ev) {
     for (uint32_t k = 0; k < 4u; k++) ev->zone[k] = 0;
     ev->base_level[0] = ev->base_level[1] = 0.0f;
@@ -688,6 +691,11 @@ core_err fit_footprint_evidence(fit_state *st, const float v[FIT_PARAMS_MAX], fi
     profile_scale(st, v[FIT_H], v[FIT_W], v[FIT_S]);
     const bins *b = st->scan;
     float w = v[FIT_W], cap = st->ls_cap;
+    // What the feature explains is weighed at its own scale: capped at the fit's robust cap (0.1 h on a
+    // clean scan), the base's residual over the feature saturates at the cap while the profile
+    // family's own misfit of a flat-topped or lopsided ridge (a few % of h) does not, and a ridge out of
+    // the family read as explaining too little.
+    float cap_explain = fm_maxf(cap, FIT_EXPLAIN_CAP_H * fm_absf(v[FIT_H]));
     footprint_frame f;
     footprint_frame_of(v, &f);
     float sf = 0.0f, sb = 0.0f, level[2] = {0.0f, 0.0f}, across[2] = {0.0f, 0.0f};
@@ -696,7 +704,7 @@ core_err fit_footprint_evidence(fit_state *st, const float v[FIT_PARAMS_MAX], fi
         float l[3], ly, lz;
         if (!footprint_local(&f, &ps, b, st->fp_idx[j], l, &ly, &lz)) continue;
         float ay = fm_absf(ly);
-        float df = profile_distance(st, ly, lz, cap), db = fm_minf(fm_absf(lz), cap);
+        float df = profile_distance(st, ly, lz, cap_explain), db = fm_minf(fm_absf(lz), cap_explain);
         // A point neither the feature nor the base comes near (another feature crossing the footprint,
         // clutter, a mixed pixel) is evidence for neither: it would only pull the ratio towards 1.
         if (df < cap || db < cap) sf += df * df, sb += db * db, explained++;

@@ -119,9 +119,10 @@ _Static_assert(FIT_DIRECT_N <= RIDGE_PROFILE_SAMPLES_MAX, "direct profile sample
 
 // Evidence that the footprint holds a ridge (fit_result.c's no-ridge decision).
 typedef struct fit_evidence {
-    float ms_feature;  // mean squared capped orthogonal residual to the template profile (< 0: infeasible),
-                       // over the points within the cap of the profile or of the base (the others are
-                       // evidence for neither: another feature crossing the footprint, clutter)
+    float ms_feature;  // mean squared orthogonal residual to the template profile (< 0: infeasible),
+                       // capped at the larger of the fit's cap and |h| / 2 (the feature's own scale),
+                       // over the points within the fit's cap of the profile or of the base (the others
+                       // are evidence for neither: another feature crossing the footprint, clutter)
     float ms_base;     // the same to the base alone (the template's z = 0)
     uint32_t count;    // footprint points
     uint32_t zone[4];  // points in the zones [base y<0, flank y<0, base y>0, flank y>0]
