@@ -1,7 +1,8 @@
 // Goal: AUTO's candidates (core/fit/init_candidates.c) are read with the polarity of the part: a
 // ridge on a part turned over (its outside facing away from +z) is seen from +z as a groove, and the
-// noise beside it as tiny ridges; those noise extremes are no ridge to look for, so the scan is read
-// from the other side and the groove becomes the ridge it is. A laser's lone outliers at the fringe
+// noise beside it as tiny ridges; those noise extremes are no ridge to look for, nor a sliver of
+// outliers a tenth as significant, so the scan is read from the other side and the groove becomes
+// the ridge it is. A laser's lone outliers at the fringe
 // of a scan do not make a rib a step's edge.
 // Method: cand_select_feature on a candidate list built by hand (the figure: the prominence of the
 // candidate kept), then AUTO through the public API on synthesised turned-over parts against their
@@ -33,6 +34,28 @@ static void noise_ridge_beside_groove(void) {
     CHECK(cand_select_feature(st, FIT_FEATURE_RIDGE) == 1u);
     CHECK_NEAR(st->cand[0].h0, 1.2, 1e-6);
     CHECK_NEAR(st->cand[0].normal[2], 1.0, 1e-6);
+}
+
+// A laser's outliers where the region's edge leaves a profile bin few points: a "ridge" two thirds as
+// high as the groove (a turned-over part's ridge seen from +z), but a tenth as significant, 0.47 mm
+// wide and 2.5 mm long (the figures of such a scan's candidates): no ridge of the part, which is read
+// from the other side; the sliver, a groove that way, goes.
+static void outlier_sliver_beside_groove(void) {
+    fit_state *st = &fh_state;
+    st->cand_n = 2;
+    set_cand(&st->cand[0], -1.83f, 1040.0f);
+    set_cand(&st->cand[1], 1.18f, 101.0f);
+    st->cand[1].w0 = 0.47f, st->cand[1].len = 2.5f;
+    st->cand_tag[0] = 0, st->cand_tag[1] = 1;
+    CHECK(cand_select_feature(st, FIT_FEATURE_RIDGE) == 1u);
+    CHECK_NEAR(st->cand[0].h0, 1.83, 1e-6);
+    CHECK_NEAR(st->cand[0].normal[2], -1.0, 1e-6);
+    // --feature any keeps the +z reading and both; the groove first (the more significant).
+    st->cand_n = 2;
+    set_cand(&st->cand[0], -1.83f, 1040.0f);
+    set_cand(&st->cand[1], 1.18f, 101.0f);
+    CHECK(cand_select_feature(st, FIT_FEATURE_ANY) == 2u);
+    CHECK_NEAR(st->cand[0].h0, -1.83, 1e-6);
 }
 
 // A gaussian ridge h 3.4, w 10.1 probed at 1 mm on a part whose outside faces 127 deg from +z,
@@ -94,6 +117,7 @@ static void laser_fringe_outliers(void) {
 
 int main(void) {
     RUN(noise_ridge_beside_groove);
+    RUN(outlier_sliver_beside_groove);
     RUN(turned_over_part);
     RUN(laser_fringe_outliers);
     CHECK_EXIT();

@@ -243,10 +243,14 @@ void cand_tag_owners(fit_state *st, const profile_geom *g) {
 }
 
 uint32_t cand_select_feature(fit_state *st, fit_feature f) {
-    // Features of each kind: a noise extreme beside a clear groove is no ridge to look for.
+    // Features of each kind: a noise extreme beside a clear groove is no ridge to look for, nor is a
+    // short cluster of outliers or a gap's edge, which may stand as high but is seen along a sliver of
+    // the scan: of comparable significance too (the score is in standard errors of the binned mean).
     uint32_t ridges = 0, grooves = 0;
+    float top_score = 0.0f;
+    for (uint32_t i = 0; i < st->cand_n; i++) top_score = fm_maxf(top_score, st->cand[i].score);
     for (uint32_t i = 0; i < st->cand_n; i++) {
-        if (!cand_is_feature(st, i)) continue;
+        if (!cand_is_feature(st, i) || st->cand[i].score < FIT_CAND_REL_MIN * top_score) continue;
         ridges += st->cand[i].h0 > 0.0f ? 1u : 0u;
         grooves += st->cand[i].h0 > 0.0f ? 0u : 1u;
     }

@@ -29,8 +29,10 @@ bool cand_is_feature(const fit_state *st, uint32_t i);
 #define FIT_OWN_W 1.0f
 void cand_tag_owners(fit_state *st, const profile_geom *g);
 // Keeps the candidates of the feature inspected, each with its normal out of the part: RIDGE those
-// standing up from +z (or, when no feature among them (cand_is_feature) does, the scan read from the
-// other side: a part turned over, whose noise may still show a ridge of a hundredth of the groove),
+// standing up from +z (or, when no feature among them (cand_is_feature, and a score of at least
+// FIT_CAND_REL_MIN of the most significant one's) does, the scan read from the other side: a part
+// turned over, whose noise may still show a ridge of a hundredth of the groove, and a laser's outliers
+// a sliver as high as two thirds of it),
 // GROOVE the mirror, ANY all as seen from +z; then only those with at least FIT_CAND_REL_MIN of the
 // first (most significant) one's prominence. Returns the count left.
 uint32_t cand_select_feature(fit_state *st, fit_feature f);
