@@ -33,13 +33,17 @@ static int fit_spec(const synth_spec *s, ridge_probe probe, float tip_r, synth_t
     return st;
 }
 
-static void expect_measured(int st, const fit_result *r, const synth_truth *t) {
+// The scan of s fitted as recorded by probe: reported, and within the corpus's success limits.
+static void expect_measured(const synth_spec *s, ridge_probe probe, float tip_r) {
+    synth_truth t;
+    fit_result r;
+    int st = fit_spec(s, probe, tip_r, &t, &r);
     CHECK(st == CORE_OK);
     if (st != CORE_OK) return;
-    fh_err e = fh_compare(r, t);
-    CHECK(fabs(e.dh) < 0.10 * t->h);
-    CHECK(fabs(e.dw) < 0.15 * t->w);
-    CHECK(e.offset < 0.3 * t->w);
+    fh_err e = fh_compare(&r, &t);
+    CHECK(fabs(e.dh) < 0.10 * t.h);
+    CHECK(fabs(e.dw) < 0.15 * t.w);
+    CHECK(e.offset < 0.3 * t.w);
     CHECK(e.angle_deg < 5.0);
 }
 
@@ -51,9 +55,7 @@ static void flat_top_steep_flanks_measured(void) {
     s.profile = SYNTH_PROFILE_TRAPEZOID, s.flank_deg = 74.0;
     s.scanner = SYNTH_SCANNER_CMM, s.output = SYNTH_OUT_VERTICAL, s.tip_r = 1.0, s.grid_step = 0.4;
     s.noise_sigma = 0.006, s.angle_deg = 35.0, s.seed = 41;
-    synth_truth t;
-    fit_result r;
-    expect_measured(fit_spec(&s, RIDGE_PROBE_VERTICAL, 1.0f, &t, &r), &r, &t);
+    expect_measured(&s, RIDGE_PROBE_VERTICAL, 1.0f);
 }
 
 // A raised cosine whose left flank is 4 times as wide as its right one, on an ideal grid.
@@ -62,9 +64,7 @@ static void lopsided_flanks_measured(void) {
     region(&s, 2.2, 3.8);
     s.profile = SYNTH_PROFILE_ASYMMETRIC, s.asym = -0.6;
     s.noise_sigma = 0.04, s.angle_deg = 150.0, s.seed = 43;
-    synth_truth t;
-    fit_result r;
-    expect_measured(fit_spec(&s, RIDGE_PROBE_SURFACE, 0.0f, &t, &r), &r, &t);
+    expect_measured(&s, RIDGE_PROBE_SURFACE, 0.0f);
 }
 
 // The evidence's wider cap lets nothing flat through: a plain noisy plate is still no ridge.
