@@ -17,20 +17,24 @@ static void set_cand(fit_candidate *c, float h0, float score) {
     c->h0 = h0, c->w0 = 10.0f, c->len = 40.0f, c->a = 30.0f, c->score = score;
 }
 
-// A groove of 3.3 mm and a "ridge" of 0.005 mm (noise): --feature ridge reads the part turned over.
-static void noise_ridge_beside_groove(void) {
+// The list: a groove (h0 < 0) and a ridge beside it, with their prominences and scores.
+static fit_state *groove_and_ridge(float groove_h0, float groove_score, float ridge_h0, float ridge_score) {
     fit_state *st = &fh_state;
     st->cand_n = 2;
-    set_cand(&st->cand[0], -3.3f, 9000.0f);
-    set_cand(&st->cand[1], 0.005f, 10.0f);
+    set_cand(&st->cand[0], groove_h0, groove_score);
+    set_cand(&st->cand[1], ridge_h0, ridge_score);
     st->cand_tag[0] = 0, st->cand_tag[1] = 1;
+    return st;
+}
+
+// A groove of 3.3 mm and a "ridge" of 0.005 mm (noise): --feature ridge reads the part turned over.
+static void noise_ridge_beside_groove(void) {
+    fit_state *st = groove_and_ridge(-3.3f, 9000.0f, 0.005f, 10.0f);
     CHECK(cand_select_feature(st, FIT_FEATURE_RIDGE) == 1u);
     CHECK_NEAR(st->cand[0].h0, 3.3, 1e-6);
     CHECK_NEAR(st->cand[0].normal[2], -1.0, 1e-6);
     // A real ridge (a third of the groove's prominence) beside it is the ridge asked for: no flip.
-    st->cand_n = 2;
-    set_cand(&st->cand[0], -3.3f, 9000.0f);
-    set_cand(&st->cand[1], 1.2f, 3000.0f);
+    st = groove_and_ridge(-3.3f, 9000.0f, 1.2f, 3000.0f);
     CHECK(cand_select_feature(st, FIT_FEATURE_RIDGE) == 1u);
     CHECK_NEAR(st->cand[0].h0, 1.2, 1e-6);
     CHECK_NEAR(st->cand[0].normal[2], 1.0, 1e-6);
@@ -41,19 +45,13 @@ static void noise_ridge_beside_groove(void) {
 // wide and 2.5 mm long (the figures of such a scan's candidates): no ridge of the part, which is read
 // from the other side; the sliver, a groove that way, goes.
 static void outlier_sliver_beside_groove(void) {
-    fit_state *st = &fh_state;
-    st->cand_n = 2;
-    set_cand(&st->cand[0], -1.83f, 1040.0f);
-    set_cand(&st->cand[1], 1.18f, 101.0f);
+    fit_state *st = groove_and_ridge(-1.83f, 1040.0f, 1.18f, 101.0f);
     st->cand[1].w0 = 0.47f, st->cand[1].len = 2.5f;
-    st->cand_tag[0] = 0, st->cand_tag[1] = 1;
     CHECK(cand_select_feature(st, FIT_FEATURE_RIDGE) == 1u);
     CHECK_NEAR(st->cand[0].h0, 1.83, 1e-6);
     CHECK_NEAR(st->cand[0].normal[2], -1.0, 1e-6);
     // --feature any keeps the +z reading and both; the groove first (the more significant).
-    st->cand_n = 2;
-    set_cand(&st->cand[0], -1.83f, 1040.0f);
-    set_cand(&st->cand[1], 1.18f, 101.0f);
+    st = groove_and_ridge(-1.83f, 1040.0f, 1.18f, 101.0f);
     CHECK(cand_select_feature(st, FIT_FEATURE_ANY) == 2u);
     CHECK_NEAR(st->cand[0].h0, -1.83, 1e-6);
 }
