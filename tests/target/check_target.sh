@@ -49,9 +49,13 @@ profile_value() {
     echo $(( $(echo "$expr" | sed 's/\([0-9]\)u/\1/g') ))
 }
 # The largest n whose state plus $2 bytes (the rest of the image) fits $1 KiB; 0 when none does.
+# The linker pads between the sections (m4f.ld: .data and .bss to 4, .bss's end and .stack to 8) and
+# between the objects' own aligned blocks, which the sizes of the objects leave out: ALIGN_SLACK bytes
+# are kept for it (a state 16 bytes larger left one profile 8 bytes over the budget at link time).
+ALIGN_SLACK=32
 max_points() {
     # The scan store alone costs 12 bytes a point, so no more than budget / 12 fit.
-    local budget=$(( $1 * 1024 - $2 )) lo=0 hi mid size
+    local budget=$(( $1 * 1024 - $2 - ALIGN_SLACK )) lo=0 hi mid size
     hi=$(( budget / 12 + 1 ))
     while [ $((hi - lo)) -gt 1 ]; do
         mid=$(( (lo + hi) / 2 ))
