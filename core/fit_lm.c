@@ -84,15 +84,17 @@ static bool damped_solve(const float *A, const float *b, uint32_t n, float lambd
     return true;
 }
 
-// Takes the fullness out of the stored equations: its row and column zeroed (it gets x = 0).
-static void hold_fullness(fit_minimiser *mn) {
+// Takes parameter p out of the stored equations: its row and column zeroed (it gets x = 0).
+static void hold_param(fit_minimiser *mn, uint32_t p) {
     const uint32_t np = mn->lm_np;
     for (uint32_t k = 0; k < np; k++) {
-        if (mn->lm_idx[k] != FIT_S) continue;
+        if (mn->lm_idx[k] != p) continue;
         for (uint32_t c = 0; c < np; c++) mn->lm_A[k * np + c] = 0.0f, mn->lm_A[c * np + k] = 0.0f;
         mn->lm_b[k] = 0.0f;
     }
 }
+
+static void hold_fullness(fit_minimiser *mn) { hold_param(mn, FIT_S); }
 
 // Bisections of the fullness's step towards the a-over-w bound: 2^-24 of the step, below a float's
 // resolution of the fullness (|s| <= 1).
@@ -110,80 +112,115 @@ static float project_fullness(float a, float w, float s_ok, float s_want) {
     return s_ok + lo * (s_want - s_ok);
 }
 
-// One evaluation; its outcome (FIT_LM_GO_ON, FIT_LM_CONVERGED or FIT_LM_HAND_OVER) in *out.
-static core_err lm_iterate(fit_state *st, fit_lm_outcome *out) {
+// A new pass: the normal equations at v over the free parameters. Nothing free: converged.
+static core_err build_pass(fit_state *st, fit_lm_outcome *out) {
     fit_minimiser *mn = &st->mn;
-    if (!mn->lm_have) {
-        if (mn->lm_passes >= FIT_LM_PASSES_MAX) return *out = polish(st), CORE_OK;
-        uint32_t np = 0;
-        for (uint32_t p = 0; p < FIT_PARAM_COUNT; p++)
-            if (mn->free_mask & FIT_BIT(p)) mn->lm_idx[np++] = (uint8_t)p;
-        mn->lm_np = np;
-        if (np == 0u) return *out = FIT_LM_CONVERGED, CORE_OK; // nothing free
-        core_err e = fit_footprint_normal_eq(st, mn->v, np, mn->lm_idx, mn->lm_A, mn->lm_b);
-        if (e != CORE_OK) return e;
-        mn->lm_have = true;
-        mn->lm_hold_s = false;
-        mn->lm_passes++;
-        for (uint32_t k = 0; k < np; k++) {
-            uint32_t p = mn->lm_idx[k];
-            if (mn->halved[p] < mn->need[p]) mn->halved[p]++;
-        }
-        return *out = FIT_LM_GO_ON, CORE_OK;
+    uint32_t np = 0;
+    for (uint32_t p = 0; p < FIT_PARAM_COUNT; p++)
+        if (mn->free_mask & FIT_BIT(p)) mn->lm_idx[np++] = (uint8_t)p;
+    mn->lm_np = np;
+    if (np == 0u) return *out = FIT_LM_CONVERGED, CORE_OK; // nothing free
+    core_err e = fit_footprint_normal_eq(st, mn->v, np, mn->lm_idx, mn->lm_A, mn->lm_b);
+    if (e != CORE_OK) return e;
+    mn->lm_have = true;
+    mn->lm_hold_s = false;
+    mn->lm_hold_w = false;
+    mn->lm_passes++;
+    for (uint32_t k = 0; k < np; k++) {
+        uint32_t p = mn->lm_idx[k];
+        if (mn->halved[p] < mn->need[p]) mn->halved[p]++;
     }
+    return *out = FIT_LM_GO_ON, CORE_OK;
+}
+
+// The damped step x of the stored equations; false when no damping up to LAMBDA_MAX solves them.
+static bool solve_step(fit_minimiser *mn, float *x) {
+    // A singular system at this damping: damp harder (no evaluation spent; bounded by LAMBDA_MAX).
+    for (uint32_t tries = 0; !damped_solve(mn->lm_A, mn->lm_b, mn->lm_np, mn->lm_lambda, x); tries++) {
+        mn->lm_lambda *= FIT_LM_LAMBDA_UP;
+        if (mn->lm_lambda > FIT_LM_LAMBDA_MAX || tries > 32u) return false;
+    }
+    return true;
+}
+
+// The template's total width a (no stage's LM frees it) bounds w and the fullness jointly: a >=
+// ridge_a_over_w_min(s) w (ridge.h). A step past that bound is infeasible at every damping along
+// the same direction, so damping alone shrank every parameter's step to nothing (coverage/14 of
+// the corpus: eight passes at lambda up to 2e3, then a pattern search of 170 evaluations doing LM's
+// work). The trial keeps w where it is when the bound would be crossed even at the current
+// fullness, and moves the fullness as far towards its step as the bound lets it (project_fullness).
+// Holding the fullness where it was instead froze it for the whole stage whenever its step pointed
+// at the bound: LM then "converged" with the others and the pattern search after it did the
+// fullness's work at 1.5 tolerances, doubling (coverage/29 of the corpus, from a stage 3 that
+// skipped converged parameters: a fullness step of -0.67 wanted on every pass, none taken, LM's
+// end at 1.9 times the cost the pattern search then reached, 181 evaluations, most of the gain
+// the fullness's). True when w is held there (the step wanted it past the bound).
+static bool keep_width_bound(const fit_minimiser *mn, float *trial) {
+    if (!(trial[FIT_A] < ridge_a_over_w_min(trial[FIT_S]) * trial[FIT_W])) return false;
+    bool pinned = trial[FIT_A] < ridge_a_over_w_min(mn->v[FIT_S]) * trial[FIT_W];
+    if (pinned) trial[FIT_W] = mn->v[FIT_W];
+    trial[FIT_S] = project_fullness(trial[FIT_A], trial[FIT_W], mn->v[FIT_S], trial[FIT_S]);
+    return pinned;
+}
+
+// The trial v + x within the bounds (see keep_width_bound); *small when every parameter moves by less
+// than its tolerance, *moved when one moves at all. True when w was held at the a-over-w bound.
+static bool trial_of(const fit_minimiser *mn, const float *x, float *trial, bool *small, bool *moved) {
     const uint32_t np = mn->lm_np;
+    for (uint32_t p = 0; p < FIT_PARAMS_MAX; p++) trial[p] = mn->v[p];
+    for (uint32_t k = 0; k < np; k++) {
+        uint32_t p = mn->lm_idx[k];
+        if (!(mn->free_mask & FIT_BIT(p))) continue; // locked since the equations were built
+        if ((p == FIT_S && mn->lm_hold_s) || (p == FIT_W && mn->lm_hold_w)) continue;
+        trial[p] = fm_clampf(mn->v[p] + x[k], mn->lo[p], mn->hi[p]);
+    }
+    bool pinned = keep_width_bound(mn, trial);
+    *small = true, *moved = false;
+    for (uint32_t k = 0; k < np; k++) {
+        uint32_t p = mn->lm_idx[k];
+        *small &= fm_absf(trial[p] - mn->v[p]) < mn->tol[p];
+        *moved |= trial[p] != mn->v[p];
+    }
+    return pinned;
+}
+
+// The trial of this pass at its damping in trial (*small, *moved as trial_of). False when no damping
+// solves the equations.
+static bool next_trial(fit_minimiser *mn, float *trial, bool *small, bool *moved) {
     float x[FIT_PARAMS_MAX];
     // Fullness held at a bound it presses against (the bead's 1, the long tail's -1) leaves the
     // system: a clamped step would no longer be the solution for the others, and every trial would
     // fail.
-    for (uint32_t k = 0; k < np; k++) {
+    for (uint32_t k = 0; k < mn->lm_np; k++) {
         uint32_t p = mn->lm_idx[k];
         if (p != FIT_S) continue;
         bool pressing = (mn->v[p] <= mn->lo[p] && mn->lm_b[k] > 0.0f) || (mn->v[p] >= mn->hi[p] && mn->lm_b[k] < 0.0f);
         if (pressing) hold_fullness(mn);
     }
-    // A singular system at this damping: damp harder (no evaluation spent; bounded by LAMBDA_MAX).
-    for (uint32_t tries = 0; !damped_solve(mn->lm_A, mn->lm_b, np, mn->lm_lambda, x); tries++) {
-        mn->lm_lambda *= FIT_LM_LAMBDA_UP;
-        if (mn->lm_lambda > FIT_LM_LAMBDA_MAX || tries > 32u) return *out = polish(st), CORE_OK;
+    if (!solve_step(mn, x)) return false;
+    if (!trial_of(mn, x, trial, small, moved) || mn->lm_hold_w) return true;
+    // w held at the bound, and the fullness with it when the bound left it no room: the others' step
+    // was solved with them moving, so it is not theirs (on coverage/29 of the corpus every pass's first
+    // trial was refused for it, and lambda climbed until the step was short enough not to matter). They
+    // leave this pass's equations and the others' step is solved again (no evaluation spent).
+    mn->lm_hold_w = true;
+    hold_param(mn, FIT_W);
+    if (trial[FIT_S] == mn->v[FIT_S] && !mn->lm_hold_s) mn->lm_hold_s = true, hold_fullness(mn);
+    if (!solve_step(mn, x)) return false;
+    (void)trial_of(mn, x, trial, small, moved);
+    return true;
+}
+
+// One evaluation; its outcome (FIT_LM_GO_ON, FIT_LM_CONVERGED or FIT_LM_HAND_OVER) in *out.
+static core_err lm_iterate(fit_state *st, fit_lm_outcome *out) {
+    fit_minimiser *mn = &st->mn;
+    if (!mn->lm_have) {
+        if (mn->lm_passes >= FIT_LM_PASSES_MAX) return *out = polish(st), CORE_OK;
+        return build_pass(st, out);
     }
     float trial[FIT_PARAMS_MAX];
-    for (uint32_t p = 0; p < FIT_PARAMS_MAX; p++) trial[p] = mn->v[p];
-    bool small = true, moved = false;
-    for (uint32_t k = 0; k < np; k++) {
-        uint32_t p = mn->lm_idx[k];
-        if (!(mn->free_mask & FIT_BIT(p))) continue; // locked since the equations were built
-        if (p == FIT_S && mn->lm_hold_s) continue;
-        trial[p] = fm_clampf(mn->v[p] + x[k], mn->lo[p], mn->hi[p]);
-        float dv = fm_absf(trial[p] - mn->v[p]);
-        small &= dv < mn->tol[p];
-        moved |= trial[p] != mn->v[p];
-    }
-    // The template's total width a (no stage's LM frees it) bounds w and the fullness jointly: a >=
-    // ridge_a_over_w_min(s) w (ridge.h). A step past that bound is infeasible at every damping along
-    // the same direction, so damping alone shrank every parameter's step to nothing (coverage/14 of
-    // the corpus: eight passes at lambda up to 2e3, then a pattern search of 170 evaluations doing LM's
-    // work). The trial keeps w where it is when the bound would be crossed even at the current
-    // fullness, and moves the fullness as far towards its step as the bound lets it (project_fullness).
-    // Holding the fullness where it was instead froze it for the whole stage whenever its step pointed
-    // at the bound: LM then "converged" with the others and the pattern search after it did the
-    // fullness's work at 1.5 tolerances, doubling (coverage/29 of the corpus, from a stage 3 that
-    // skipped converged parameters: a fullness step of -0.67 wanted on every pass, none taken, LM's
-    // end at 1.9 times the cost the pattern search then reached, 181 evaluations, most of the gain
-    // the fullness's). On main's stages, callgrind fit_begin+fit_step: coverage/8 158.0 -> 138.3 M,
-    // /14 116.4 -> 103.2, but /29 142.9 -> 149.7 (7 LM passes instead of 2: with the fullness at the
-    // bound w is pinned too, and each pass spends a refused trial); corpus verdicts as before.
-    if (trial[FIT_A] < ridge_a_over_w_min(trial[FIT_S]) * trial[FIT_W]) {
-        if (trial[FIT_A] < ridge_a_over_w_min(mn->v[FIT_S]) * trial[FIT_W]) trial[FIT_W] = mn->v[FIT_W];
-        trial[FIT_S] = project_fullness(trial[FIT_A], trial[FIT_W], mn->v[FIT_S], trial[FIT_S]);
-        small = true;
-        moved = false;
-        for (uint32_t k = 0; k < np; k++) {
-            uint32_t p = mn->lm_idx[k];
-            small &= fm_absf(trial[p] - mn->v[p]) < mn->tol[p];
-            moved |= trial[p] != mn->v[p];
-        }
-    }
+    bool small, moved;
+    if (!next_trial(mn, trial, &small, &moved)) return *out = polish(st), CORE_OK;
     if (!moved) return *out = polish(st), CORE_OK; // pinned at the bounds
     float c, M;
     uint32_t buf;
@@ -196,7 +233,7 @@ static core_err lm_iterate(fit_state *st, fit_lm_outcome *out) {
         fit_accept_buffer(st, buf);
         mn->lm_lambda = fm_maxf(mn->lm_lambda * FIT_LM_LAMBDA_DOWN, FIT_LM_LAMBDA_MIN);
         mn->lm_have = false;
-        *out = (small && mn->lm_lambda < 1.0f) ? polish(st) : FIT_LM_GO_ON; // a heavily damped step is short, not converged
+        *out = (small && (mn->lm_lambda < 1.0f || mn->lm_hold_w)) ? polish(st) : FIT_LM_GO_ON;
         return CORE_OK;
     }
     // A trial the objective cannot take at all (infeasible, not merely worse) while the fullness moves:

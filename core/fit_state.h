@@ -90,6 +90,7 @@ typedef struct fit_minimiser {
     bool lm;                        // this stage runs it
     bool lm_have;                   // A, b hold the normal equations at v
     bool lm_hold_s;                 // this pass's trials leave the fullness where it is (fit_lm.c)
+    bool lm_hold_w;                 // this pass's trials leave w where it is: held at the a-over-w bound (fit_lm.c)
     uint32_t lm_np;                 // free parameters, in lm_idx
     uint8_t lm_idx[FIT_PARAMS_MAX];
     uint32_t lm_passes;             // normal-equation passes so far
