@@ -199,13 +199,17 @@ static bool next_trial(fit_minimiser *mn, float *trial, bool *small, bool *moved
     }
     if (!solve_step(mn, x)) return false;
     if (!trial_of(mn, x, trial, small, moved) || mn->lm_hold_w) return true;
-    // w held at the bound, and the fullness with it when the bound left it no room: the others' step
+    bool s_cut = false; // the bound cut the fullness's step short too
+    for (uint32_t k = 0; k < mn->lm_np; k++)
+        if (mn->lm_idx[k] == FIT_S && !mn->lm_hold_s)
+            s_cut = trial[FIT_S] != fm_clampf(mn->v[FIT_S] + x[k], mn->lo[FIT_S], mn->hi[FIT_S]);
+    // w held at the bound, and the fullness with it when the bound cut its step: the others' step
     // was solved with them moving, so it is not theirs (on coverage/29 of the corpus every pass's first
     // trial was refused for it, and lambda climbed until the step was short enough not to matter). They
     // leave this pass's equations and the others' step is solved again (no evaluation spent).
     mn->lm_hold_w = true;
     hold_param(mn, FIT_W);
-    if (trial[FIT_S] == mn->v[FIT_S] && !mn->lm_hold_s) mn->lm_hold_s = true, hold_fullness(mn);
+    if (s_cut) mn->lm_hold_s = true, hold_fullness(mn);
     if (!solve_step(mn, x)) return false;
     (void)trial_of(mn, x, trial, small, moved);
     return true;
@@ -233,6 +237,9 @@ static core_err lm_iterate(fit_state *st, fit_lm_outcome *out) {
         fit_accept_buffer(st, buf);
         mn->lm_lambda = fm_maxf(mn->lm_lambda * FIT_LM_LAMBDA_DOWN, FIT_LM_LAMBDA_MIN);
         mn->lm_have = false;
+        // A heavily damped step is short, not converged; but with w held at its bound a short step is
+        // the others' (their damping grew from the refused trials that moved w off the bound): without
+        // this, seed 7's coverage/14 took 11 passes at lambda 1-16 for a cost 0.7 % lower.
         *out = (small && (mn->lm_lambda < 1.0f || mn->lm_hold_w)) ? polish(st) : FIT_LM_GO_ON;
         return CORE_OK;
     }
