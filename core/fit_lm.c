@@ -10,7 +10,8 @@
 // refused although shorter than the tolerances): the objective is rough there (points crossing the
 // foot band or the windows, outliers at the cap; laser scans with occlusion): it says FIT_LM_HAND_OVER,
 // and fit.c lets the pattern search (fit_pattern.c) finish the stage from that point with steps of a
-// few tolerances. LM never calls the pattern search, nor the other way round. Bounds are kept by clamping.
+// few tolerances. LM never calls the pattern search, nor the other way round. Bounds are kept by clamping;
+// a width held at the a-over-w bound leaves the pass's equations, so the others' step is solved without it.
 #include "fit_internal.h" // fit_lm_start, fit_lm_iterate, fit_footprint_normal_eq
 #include "fmath.h"        // fm_absf, fm_clampf, fm_maxf, fm_minf, fm_sqrtf
 #include "ridge.h"        // ridge_a_over_w_min
