@@ -457,6 +457,11 @@ static void foot_band(const fit_state *st, const float v[FIT_PARAMS_MAX], float 
     *across = FIT_ZONE_BASE * v[FIT_W];
 }
 
+// Subset point j lies in another AUTO candidate's band than the one this run fits.
+static inline bool in_other_band(const fit_state *st, uint32_t j) {
+    return st->owner >= 0 && st->sub_owner[j] >= 0 && st->sub_owner[j] != st->owner;
+}
+
 // Collects the subset points near the template at pose ps (within a margin of its footprint), except
 // those in another AUTO candidate's band (a neighbouring ridge is not base), into
 // st->fp_idx, decimated by a stride when more than FIT_FOOTPRINT_MAX lie there, and remembers the pose.
@@ -472,7 +477,7 @@ static void footprint_gather(fit_state *st, const pose *ps, const float v[FIT_PA
         if (stride == 0u) stride = 1u;
         uint32_t seen = 0, n = 0;
         for (uint32_t j = 0; j < st->sub_n; j++) {
-            bool other = st->owner >= 0 && st->sub_owner[j] >= 0 && st->sub_owner[j] != st->owner;
+            bool other = in_other_band(st, j);
             if (other && pass == 1u) continue;
             uint32_t i = st->sub_idx[j];
             float q[3] = {b->x[i], b->y[i], b->z[i]}, l[3];
@@ -687,7 +692,7 @@ static void flank_columns(const fit_state *st, const footprint_frame *f, const p
         if (ay < FIT_ZONE_FLANK_LO * w || ay > FIT_ZONE_FLANK_HI * w) continue;
         uint32_t side = ly < 0.0f ? 0u : 1u;
         ev->flank_column[side] += 1u;
-        if (st->owner >= 0 && st->sub_owner[j] >= 0 && st->sub_owner[j] != st->owner) ev->flank_claimed[side] += 1u;
+        if (in_other_band(st, j)) ev->flank_claimed[side] += 1u;
     }
 }
 

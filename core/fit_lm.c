@@ -95,8 +95,6 @@ static void hold_param(fit_minimiser *mn, uint32_t p) {
     }
 }
 
-static void hold_fullness(fit_minimiser *mn) { hold_param(mn, FIT_S); }
-
 // Bisections of the fullness's step towards the a-over-w bound: 2^-24 of the step, below a float's
 // resolution of the fullness (|s| <= 1).
 #define FIT_LM_PROJECT_MAX 24u
@@ -196,7 +194,7 @@ static bool next_trial(fit_minimiser *mn, float *trial, bool *small, bool *moved
         uint32_t p = mn->lm_idx[k];
         if (p != FIT_S) continue;
         bool pressing = (mn->v[p] <= mn->lo[p] && mn->lm_b[k] > 0.0f) || (mn->v[p] >= mn->hi[p] && mn->lm_b[k] < 0.0f);
-        if (pressing) hold_fullness(mn);
+        if (pressing) hold_param(mn, FIT_S);
     }
     if (!solve_step(mn, x)) return false;
     if (!trial_of(mn, x, trial, small, moved) || mn->lm_hold_w) return true;
@@ -210,7 +208,7 @@ static bool next_trial(fit_minimiser *mn, float *trial, bool *small, bool *moved
     // leave this pass's equations and the others' step is solved again (no evaluation spent).
     mn->lm_hold_w = true;
     hold_param(mn, FIT_W);
-    if (s_cut) mn->lm_hold_s = true, hold_fullness(mn);
+    if (s_cut) mn->lm_hold_s = true, hold_param(mn, FIT_S);
     if (!solve_step(mn, x)) return false;
     (void)trial_of(mn, x, trial, small, moved);
     return true;
@@ -252,7 +250,7 @@ static core_err lm_iterate(fit_state *st, fit_lm_outcome *out) {
     // the next pass has it again.
     if (!(c < FIT_COST_INFEASIBLE) && !mn->lm_hold_s && (mn->free_mask & FIT_BIT(FIT_S))) {
         mn->lm_hold_s = true;
-        hold_fullness(mn); // and the others' step solved without it: the one that moved it is not theirs
+        hold_param(mn, FIT_S); // and the others' step solved without it: the one that moved it is not theirs
         return *out = FIT_LM_GO_ON, CORE_OK;
     }
     mn->lm_lambda *= FIT_LM_LAMBDA_UP;

@@ -6,12 +6,13 @@
 #include <math.h>            // fabs, sqrt, acos
 #include <stdint.h>          // uint64_t
 #include <stdio.h>           // printf
-#include <string.h>          // memset
+#include <string.h>          // memset, strcmp
 #include <time.h>            // clock_gettime
 #include "core/bins.h"       // bins_build_cloud
 #include "core/cloud.h"      // cloud
 #include "core/fit.h"        // fit_begin, fit_step
 #include "sim/synth/synth.h" // synth_generate
+#include "sim/synth/synth_corpus.h" // synth_corpus_get
 
 static cloud fh_cloud;
 static bins_storage fh_bs;
@@ -97,6 +98,23 @@ static inline int fh_fit_auto(const synth_spec *s, synth_truth *t, fit_result *r
     if (fh_load(s, t)) return -1;
     fit_config c;
     fh_config(&c, FIT_STRATEGY_AUTO);
+    return fh_run(&c, r, 256);
+}
+
+// The acceptance corpus's case `name` at `seed` (sim/synth/synth_corpus.h), fitted by AUTO with the
+// probe and ball its user gives, as build/corpus does (not its --start: no caller's case points);
+// fh_run's status, or -1 when there is no such case or it cannot be generated.
+static inline int fh_fit_corpus_case(const char *name, uint64_t seed, synth_truth *t, fit_result *r) {
+    memset(r, 0, sizeof *r);
+    synth_corpus_case cc;
+    size_t i = 0;
+    while (synth_corpus_get(i, seed, &cc) == 0 && strcmp(cc.name, name)) i++;
+    if (strcmp(cc.name, name) || fh_load(&cc.spec, t)) return -1;
+    fit_config c;
+    fh_config(&c, FIT_STRATEGY_AUTO);
+    c.probe = !strcmp(cc.probe, "centres") ? RIDGE_PROBE_CENTRES
+              : !strcmp(cc.probe, "vertical") ? RIDGE_PROBE_VERTICAL : RIDGE_PROBE_SURFACE;
+    c.tip_r = (float)cc.tip_r;
     return fh_run(&c, r, 256);
 }
 

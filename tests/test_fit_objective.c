@@ -10,9 +10,9 @@
 // the template family fits only approximately, measured within the corpus's tolerances.
 #include <stdlib.h>                 // qsort, rand
 #include "tests/check.h"            // RUN, CHECK, CHECK_NEAR
-#include "tests/fit_harness.h"      // fh_load, fh_config, fh_run
+#include "tests/fit_harness.h"      // fh_load, fh_config, fh_run, fh_fit_corpus_case
 #include "core/fit_cover.h"         // fit_cover_cost, fit_m_without_flank
-#include "sim/synth/synth_corpus.h" // synth_corpus_get
+#include "sim/synth/synth_corpus.h" // SYNTH_CORPUS_SEED
 
 // A cosine ridge (h 2.1, w 2.7) on a 0.25 mm ideal grid with a little noise, fitted by AUTO: the
 // state holds the fit (ref = the best pose, best_intr its shape).
@@ -147,19 +147,9 @@ static void surface_gradient_matches(void) {
 static void family_misfit_points_keep_pulling(void) {
     static const char *const names[] = {"sizes/19", "probe/29", "bases/12"};
     for (unsigned k = 0; k < sizeof names / sizeof names[0]; k++) {
-        synth_corpus_case cc;
-        size_t i = 0;
-        while (synth_corpus_get(i, SYNTH_CORPUS_SEED, &cc) == 0 && strcmp(cc.name, names[k])) i++;
-        CHECK(strcmp(cc.name, names[k]) == 0);
         synth_truth t;
-        CHECK(fh_load(&cc.spec, &t) == 0);
-        fit_config c;
-        fh_config(&c, FIT_STRATEGY_AUTO);
-        c.probe = !strcmp(cc.probe, "centres") ? RIDGE_PROBE_CENTRES
-                  : !strcmp(cc.probe, "vertical") ? RIDGE_PROBE_VERTICAL : RIDGE_PROBE_SURFACE;
-        c.tip_r = (float)cc.tip_r;
         fit_result r;
-        int st = fh_run(&c, &r, 256);
+        int st = fh_fit_corpus_case(names[k], SYNTH_CORPUS_SEED, &t, &r);
         fh_err e = fh_compare(&r, &t);
         printf("  %-9s h %8.4f / %8.4f (%+5.1f %%), w %8.4f / %8.4f (%+5.1f %%), axis %.2f deg\n", names[k], r.h, t.h,
                100 * e.dh / t.h, r.w, t.w, 100 * e.dw / t.w, e.angle_deg);

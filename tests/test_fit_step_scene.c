@@ -6,28 +6,17 @@
 // excused as occluded though the scan had points there, in the other band. Refused now, with the reason
 // a user can act on; and a real occluded wall (seed 2026's laser/3, a flank share of 0.15) is still
 // measured.
-#include <string.h>                 // strcmp, strstr
+#include <string.h>                 // strstr
 #include "tests/check.h"            // RUN, CHECK
-#include "tests/fit_harness.h"      // fh_load, fh_config, fh_run, fh_compare
-#include "sim/synth/synth_corpus.h" // synth_corpus_get
-
-static int fit_corpus_case(const char *name, uint64_t seed, fit_result *r, synth_truth *t) {
-    synth_corpus_case cc;
-    size_t i = 0;
-    while (synth_corpus_get(i, seed, &cc) == 0 && strcmp(cc.name, name)) i++;
-    CHECK(strcmp(cc.name, name) == 0);
-    CHECK(fh_load(&cc.spec, t) == 0);
-    fit_config c;
-    fh_config(&c, FIT_STRATEGY_AUTO);
-    return fh_run(&c, r, 256);
-}
+#include "tests/fit_harness.h"      // fh_fit_corpus_case, fh_compare
+#include "sim/synth/synth_corpus.h" // SYNTH_CORPUS_SEED
 
 static void step_with_claimed_low_side_refused(void) {
     static const char *const names[] = {"neg_step/5", "neg_step/8"};
     for (unsigned k = 0; k < 2u; k++) {
         fit_result r;
         synth_truth t;
-        int st = fit_corpus_case(names[k], 11u, &r, &t);
+        int st = fh_fit_corpus_case(names[k], 11u, &t, &r);
         printf("  %s: %s\n", names[k], r.no_ridge_why ? r.no_ridge_why : "(reported)");
         CHECK(st == CORE_ERR_NO_RIDGE);
         CHECK(r.stop == FIT_STOP_NO_RIDGE);
@@ -38,7 +27,7 @@ static void step_with_claimed_low_side_refused(void) {
 static void occluded_wall_still_measured(void) {
     fit_result r;
     synth_truth t;
-    CHECK(fit_corpus_case("laser/3", SYNTH_CORPUS_SEED, &r, &t) == CORE_OK);
+    CHECK(fh_fit_corpus_case("laser/3", SYNTH_CORPUS_SEED, &t, &r) == CORE_OK);
     fh_err e = fh_compare(&r, &t);
     printf("  laser/3: h %.4f / %.4f, w %.4f / %.4f\n", r.h, t.h, r.w, t.w);
     CHECK(r.stop != FIT_STOP_NO_RIDGE);
