@@ -4,6 +4,7 @@
 #include "fit_internal.h" // fit_state, fit_begin, fit_step
 #include "fmath.h"        // fm_isfinite, fm_absf, fm_maxf
 #include "geom.h"         // vec3_dot
+#include "fit/fit_no_ridge.h" // fit_as_tall_as_scan
 
 #define FIT_TRACE_EVERY 8u // accepted improvements between trace rows within a stage
 // A fallback candidate is on the refused one's feature within this many of the larger start width.
@@ -178,13 +179,32 @@ static void result_of_init(fit_state *st) {
     st->result.candidates = st->cand_n;
 }
 
-// The initialisation is done: the first run's first stage starts (its first evaluation in the next slice).
+// AUTO's run j starts from a candidate as tall as the scan (fit_as_tall_as_scan of its start height):
+// its normal is not the scan's (a tight crop whose base the plane fit took for a wall: the template
+// stands on its side, its "height" the scan's width), the fit ends "as tall as the scan" or worse, and
+// at full cost: every footprint point lies far from the template (coverage/29 of the corpus at seed
+// 11: 1.32 G instructions, ten times any other 1,000-3,000-point fit). Such a run is not fitted.
+static bool start_as_tall(const fit_state *st, uint32_t j) {
+    const fit_start *s = &st->runs[j];
+    return st->cfg.strategy == FIT_STRATEGY_AUTO && s->h_min_abs > 0.0f &&
+           fit_as_tall_as_scan(s->intr[FIT_H], st->zspan, st->spacing);
+}
+
+static int finish(fit_state *st);
+
+// The initialisation is done: the first run's first stage starts (its first evaluation in the next
+// slice); a first run as tall as the scan goes to the final measures as it starts, which refuse it
+// (its template's crest is its start height: "as tall as the scan", or an earlier reason).
 static void init_done(fit_state *st) {
     result_of_init(st);
     start_run(st);
     st->phase = FIT_PHASE_STAGE;
     fit_trace_add(st, 0.0f, 0.0f);
     st->result.trace_n = 0; // the first real row comes after the first evaluation
+    if (start_as_tall(st, 0u)) {
+        st->stop = FIT_STOP_CONVERGED;
+        (void)finish(st);
+    }
 }
 
 // One step of the initialisation: the scale (and the unit profile), then the start: from params, AUTO's
@@ -252,7 +272,8 @@ static void end_run(fit_state *st, bool *more) {
     bool failed = run_failed(st);
     if (better) save_run_best(st);
     *more = false;
-    if (st->cfg.strategy == FIT_STRATEGY_AUTO && failed && st->run + 1u < st->runs_n) {
+    // The runs after a failed one, until one as tall as the scan (start_as_tall): the best so far stands.
+    if (st->cfg.strategy == FIT_STRATEGY_AUTO && failed && st->run + 1u < st->runs_n && !start_as_tall(st, st->run + 1u)) {
         st->run++;
         start_run(st);
         *more = true;

@@ -72,6 +72,8 @@ static const char *shape_reason(const no_ridge_in *in) {
     return 0;
 }
 
+bool fit_as_tall_as_scan(float h, float zspan, float spacing) { return fm_absf(h) > 1.5f * zspan + spacing; }
+
 const char *fit_no_ridge_reason(const no_ridge_in *in) {
     const fit_evidence *ev = &in->ev;
     if (!in->measured) return "the fitted profile has no measurable crest";
@@ -83,7 +85,7 @@ const char *fit_no_ridge_reason(const no_ridge_in *in) {
     const char *shape = shape_reason(in);
     if (shape) return shape;
     // A "ridge" as wide as the scan, or taller than the scan's height span, is the base itself.
-    if (in->w > FIT_WIDE_MAX * in->extent || fm_absf(in->h) > 1.5f * in->zspan + in->spacing)
+    if (in->w > FIT_WIDE_MAX * in->extent || fit_as_tall_as_scan(in->h, in->zspan, in->spacing))
         return "the feature is as wide or as tall as the scan itself (crop the scan to the feature's region)";
     // A ridge is sampled across by a few points; narrower than two spacings is a spike or a gap.
     if (in->w < 2.0f * in->spacing) return "the feature is narrower than two point spacings (scan it more densely)";

@@ -30,6 +30,11 @@ typedef struct no_ridge_in {
 } no_ridge_in;
 
 
+// True when a feature of height h is taller than the scan's height span zspan allows (1.5 times it
+// plus a spacing: the base itself, or a template standing on a wrong normal), the "as tall as the
+// scan" refusal. fit.c asks it of a start too: such a start is not fitted (see there).
+bool fit_as_tall_as_scan(float h, float zspan, float spacing);
+
 // NULL when the fit is a ridge (or groove) to report; else why not (lower case, no full stop).
 const char *fit_no_ridge_reason(const no_ridge_in *in);
 
