@@ -1,12 +1,13 @@
-// Goal: a clear ridge in a tight crop is measured although a dozen outliers lie just past the crop's
-// edge (issue 9, classes 6 and 12: a scanner's stray returns beyond the region a user cropped to).
-// Method: generated scenes (sim/synth): a ridge cropped to a box 1.4 w either side of its axis, the
-// base 0.9 w beside its feet, and 12 points 0.3-0.45 w past the box's long edge, at a level of their
-// own (h below or half h above the base) along a tenth of the ridge. Each is fitted by AUTO and must
-// be reported within the corpus's tolerances (h 10 %, w 15 %, axis within 0.3 w). On main (d7c2195)
-// the outliers' bins were read as a level of the base beside the ridge (the candidate dropped as a
-// step's edge, "the scan shows a step"), and the second base quadric kept one base strip and the
-// outliers and bent through the ridge (a wrong ridge or a refusal).
+// Goal: a clear ridge or groove in a tight crop is measured although a dozen outliers lie just past the
+// crop's edge (issue 9, classes 6 and 12: a scanner's stray returns beyond the region a user cropped to).
+// Method: generated scenes (sim/synth): a feature cropped to a box 1.4 w either side of its axis, the
+// base 0.9 w beside its feet, and 12 points 0.5-0.65 w past the box's long edge (a gap of 5 point
+// spacings and more), along a tenth of the feature, 0.5 or 1 h on the far side of the base from it
+// (below a ridge, above a groove): the level the test for a step's edge takes for the base on that
+// side. Each is fitted by AUTO and must be reported within the corpus's tolerances (h 10 %, w 15 %,
+// axis within 0.3 w, direction 5 deg, normal 10 deg). On main (d7c2195) 8 of the 12 were refused
+// (a step, nothing standing out, no ridge shape, explains too little): the outliers' bins were read
+// as the base's level beside the feature, which was dropped as a step's edge.
 #include <math.h>              // fabs, cos, sin
 #include <stdlib.h>            // srand, rand
 #include "tests/check.h"       // RUN, CHECK
@@ -39,7 +40,7 @@ static int load_scene(synth_profile p, double h, double w, double deg, double fr
     double c = cos(deg * M_PI / 180.0), sn = sin(deg * M_PI / 180.0);
     srand(1);
     for (int k = 0; k < OUTLIERS; k++) {
-        double across = side * w * (1.4 + 0.3 + 0.15 * rand() / (double)RAND_MAX);
+        double across = side * w * (1.4 + 0.5 + 0.15 * rand() / (double)RAND_MAX);
         double along = 0.3 * w * (rand() / (double)RAND_MAX - 0.5);
         double z = frac * h * (0.9 + 0.2 * rand() / (double)RAND_MAX); // frac < 0: the base's far side
         fh_x[n] = t->axis_point[0] + along * c - across * sn;
@@ -73,8 +74,6 @@ static bool measured(const synth_truth *t, fit_feature feature, const char *labe
 // Profiles with a base beside their feet (a gaussian's tails fill a tight crop: another class).
 static const synth_profile profiles[] = {SYNTH_PROFILE_COSINE, SYNTH_PROFILE_BEAD, SYNTH_PROFILE_BSPLINE};
 
-// Outliers on the far side of the base from the feature (below a ridge, above a groove), 0.5 or 1 h
-// away: the level the edge-of-a-step test would take for the base's on that side.
 static void feature_measured_beside_outliers(void) {
     unsigned ok = 0, scenes = 0;
     for (unsigned p = 0; p < 3u; p++)

@@ -25,30 +25,6 @@
 
 core_err fit_init_scale(fit_state *st) { return scale_measure(st); }
 
-// Each feature's base sides (the quadric's prior points, mask, beyond its excluded band, up to
-// FIT_SIDE_REACH widths further) keep at least FIT_SIDE_KEPT of their points in the quadric's weights
-// (sub_c > 0) on both sides, where both sides have such points at all.
-#define FIT_SIDE_REACH 3.0f
-#define FIT_SIDE_KEPT 0.5f
-static bool both_sides_kept(const fit_state *st, const profile_geom *g, const bool *feature, const float *mask) {
-    for (uint32_t i = 0; i < st->cand_n; i++) {
-        if (!feature[i]) continue;
-        float excl = fm_maxf(FIT_BAND_EXCLUDE * st->cand[i].w0, 3.0f * g->bw), reach = FIT_SIDE_REACH * st->cand[i].w0;
-        uint32_t n[2] = {0, 0}, kept[2] = {0, 0};
-        for (uint32_t j = 0; j < st->sub_n; j++) {
-            float d = scan_across(st, g, j) - st->cand_across[i];
-            if (!(mask[j] > 0.0f) || !(fm_absf(d) > excl) || fm_absf(d) > reach + excl) continue;
-            uint32_t side = d < 0.0f ? 0u : 1u;
-            n[side]++;
-            kept[side] += st->sub_c[j] > 0.0f ? 1u : 0u;
-        }
-        if (n[0] == 0u || n[1] == 0u) continue; // the scan's edge: one side is all there is
-        for (uint32_t k = 0; k < 2u; k++)
-            if ((float)kept[k] < FIT_SIDE_KEPT * (float)n[k]) return false;
-    }
-    return true;
-}
-
 // The robust base quadric over the subset points outside the features' bands (every point when
 // there are none yet), from the plane heights; leaves sub_h as the heights above it and returns the
 // robust sigma of its inliers (0 when it could not be fitted: the previous base then stays, or with
@@ -70,10 +46,6 @@ static float fit_base(fit_state *st, const profile_geom *g) {
     float q[6], sigma = st->quad_sigma;
     for (uint32_t k = 0; k < 6u; k++) q[k] = st->quad[k];
     bool fitted = base_quadric_robust(st, q, &sigma);
-    // A base under a feature lies on both its sides: a quadric that kept the base on one side only
-    // (a tight crop leaves two narrow strips, and one strip with the flank beside it bends a quadric
-    // any way) does not describe the base under the band, which it only extrapolates.
-    if (fitted) fitted = both_sides_kept(st, g, feature, st->wy); // wy: the prior mask (init_base.h)
     if (fitted) {
         st->quad_sigma = sigma;
         for (uint32_t k = 0; k < 6u; k++) st->quad[k] = q[k];

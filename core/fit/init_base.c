@@ -562,21 +562,6 @@ static uint32_t within(const fit_state *st, const float q[6], float band, const 
     return n;
 }
 
-// The quadric q_wide keeps at least FIT_EXTEND_SHARE of the masked points within band of q within
-// band of itself too: it extends the base q found (a curved base's whole surface beyond its flattest
-// quarter) rather than leaving it for another surface (a tight crop's crest, which holds more points
-// than the base strips beside it).
-#define FIT_EXTEND_SHARE 0.5f
-static bool extends(const fit_state *st, const float q[6], const float q_wide[6], float band, const float *mask) {
-    uint32_t base = 0, kept = 0;
-    for (uint32_t j = 0; j < st->sub_n; j++) {
-        if (!(mask[j] > 0.0f) || !(fm_absf(st->sub_h[j] - base_quad_at(q, st->sub_u[j], st->sub_v[j])) <= band)) continue;
-        base++;
-        kept += fm_absf(st->sub_h[j] - base_quad_at(q_wide, st->sub_u[j], st->sub_v[j])) <= band ? 1u : 0u;
-    }
-    return (float)kept >= FIT_EXTEND_SHARE * (float)base;
-}
-
 bool base_quadric_robust(fit_state *st, float q[6], float *sigma) {
     float *mask = st->wy; // the prior mask, kept while sub_c holds the weights
     float *res = st->wz;  // the residuals to the current quadric
@@ -605,8 +590,7 @@ bool base_quadric_robust(fit_state *st, float q[6], float *sigma) {
         q_res = false;
         if (reweight_graduated(st, q_wide, &s_wide, s_start, mask, res)) {
             float band = FIT_LMEDS_K * fm_minf(sg, s_wide);
-            if (!fitted || (within(st, q_wide, band, mask) > within(st, q, band, mask) &&
-                            extends(st, q, q_wide, band, mask))) {
+            if (!fitted || within(st, q_wide, band, mask) > within(st, q, band, mask)) {
                 for (uint32_t k = 0; k < 6u; k++) q[k] = q_wide[k];
                 sg = s_wide;
                 fitted = true;

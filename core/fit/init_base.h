@@ -43,8 +43,8 @@ bool base_fit_quadric(fit_state *st, float q[6]);
 // the start covers a quarter of), also from that wider scale narrowed step by step: of the two the
 // surface with more points within 3 sigmas stays.
 // Out: q, and in *sigma the robust sigma of the inliers' residuals (floored at 1e-5 extent and at the
-// rounding noise). Leaves the weights in sub_c and the prior mask (1 or 0) in wy (wx, wz as scratch).
-// False (q, *sigma as they came) when fewer than 32 points keep a weight or the system is singular.
+// rounding noise). Leaves the weights in sub_c (wx, wy, wz as scratch). False (q, *sigma as they came)
+// when fewer than 32 points keep a weight or the system is singular.
 bool base_quadric_robust(fit_state *st, float q[6], float *sigma);
 // The quadric q at (u, v).
 float base_quad_at(const float q[6], float u, float v);

@@ -139,17 +139,25 @@ static bool duplicate(const fit_state *st, const fit_candidate *c) {
 // between FIT_SIDE_LO and FIT_SIDE_HI widths w0 from it, over bins of at least
 // FIT_NOISE_BIN_POINTS_MIN points and their own (trimmed) means: a laser's lone outliers at the
 // fringe of a scan are no level of its base, and the smoothing would spread them into the bins
-// beside. False when that stretch holds none (the scan ends there).
+// beside. Once the stretch has come down to the base (a level below the feature's half height, half)
+// it ends at a gap, empty bins wider than FIT_GAP_SPACINGS point spacings: points past a gap across
+// the scan's whole length (a few stray returns just past a crop's edge) are no level of the base
+// beside this feature. A gap before that is passed over (a laser's shadow beside the flank, a steep
+// flank a ball tip does not touch; a single empty bin is a grid aligned with the bins). False when
+// that stretch holds none (the scan ends there).
 #define FIT_SIDE_LO 0.5f
 #define FIT_SIDE_HI 3.0f
+#define FIT_GAP_SPACINGS 2.0f
 static bool side_level(const fit_state *st, const profile_geom *g, uint32_t kb, float w0, float sg, int side,
-                       float *out) {
+                       float half, float *out) {
     uint32_t lo = (uint32_t)(FIT_SIDE_LO * w0 / g->bw), hi = (uint32_t)(FIT_SIDE_HI * w0 / g->bw) + 1u;
     bool any = false;
-    float v = 0.0f;
+    float v = 0.0f, empty = 0.0f;
     for (uint32_t d = lo; d <= hi && d < g->nb; d++) {
         if (side < 0 ? d > kb : kb + d >= g->nb) break;
         uint32_t k = side < 0 ? kb - d : kb + d;
+        empty = st->prof_cnt[k] >= 1.0f ? 0.0f : empty + g->bw;
+        if (any && v <= sg * half && empty > FIT_GAP_SPACINGS * st->spacing) break;
         if (!(st->prof_cnt[k] >= FIT_NOISE_BIN_POINTS_MIN)) continue;
         float p = sg * st->prof_sum[k] / st->prof_cnt[k];
         v = any ? fm_minf(v, p) : p;
@@ -161,11 +169,14 @@ static bool side_level(const fit_state *st, const profile_geom *g, uint32_t kb, 
 
 // The edge of a step: its residual about a smooth base is a lobe whose two sides lie at levels that
 // differ by more than FIT_STEP_K of the lobe (a ridge drops to one base level on both sides, or to
-// the valley before a neighbour, well within that).
+// the valley before a neighbour, well within that); med is the profile's median, d the lobe's
+// prominence over it.
 #define FIT_STEP_K 0.5f
-static bool step_edge(const fit_state *st, const profile_geom *g, uint32_t kb, float d, float w0, float sigma) {
-    float sg = d > 0.0f ? 1.0f : -1.0f, left, right;
-    if (!side_level(st, g, kb, w0, sg, -1, &left) || !side_level(st, g, kb, w0, sg, 1, &right)) return false;
+static bool step_edge(const fit_state *st, const profile_geom *g, uint32_t kb, float med, float d, float w0,
+                      float sigma) {
+    float sg = d > 0.0f ? 1.0f : -1.0f, left, right, half = med + 0.5f * d;
+    if (!side_level(st, g, kb, w0, sg, -1, half, &left) || !side_level(st, g, kb, w0, sg, 1, half, &right))
+        return false;
     return fm_absf(left - right) > FIT_STEP_K * fm_absf(d) + 3.0f * sigma;
 }
 
@@ -197,7 +208,7 @@ uint32_t cand_collect(fit_state *st, const profile_geom *g, float med, float sig
         if (c.w0 > FIT_WIDE_MAX * st->extent) continue; // the base's own shape, not a ridge
         // The most significant extreme may be a ridge the scan's edge cuts; the others must be whole.
         if (st->cand_n > 0u && !two_sided(st, g, ex[i].k, med, ex[i].d)) continue;
-        if (step_edge(st, g, ex[i].k, ex[i].d, c.w0, sigma)) {
+        if (step_edge(st, g, ex[i].k, med, ex[i].d, c.w0, sigma)) {
             st->steps++;
             continue;
         }
