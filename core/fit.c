@@ -273,7 +273,8 @@ static void end_run(fit_state *st, bool *more) {
     if (better) save_run_best(st);
     *more = false;
     // The runs after a failed one, until one as tall as the scan (start_as_tall): the best so far stands.
-    if (st->cfg.strategy == FIT_STRATEGY_AUTO && failed && st->run + 1u < st->runs_n && !start_as_tall(st, st->run + 1u)) {
+    if (st->cfg.strategy == FIT_STRATEGY_AUTO && failed && st->run + 1u < st->runs_n &&
+        !start_as_tall(st, st->run + 1u)) {
         st->run++;
         start_run(st);
         *more = true;

@@ -472,6 +472,8 @@ static void footprint_gather(fit_state *st, const pose *ps, const float v[FIT_PA
     float bend = fm_maxf(fm_maxf(fm_absf(v[FIT_C1Y]), fm_absf(v[FIT_C3Y])), 0.0f);
     half_a += bend;
     uint32_t count = 0, owned = 0;
+    // The first pass counts and lists every point; the second, only when they are more than
+    // FIT_FOOTPRINT_MAX, lists every stride-th again.
     for (uint32_t pass = 0; pass < 2u; pass++) {
         uint32_t stride = pass == 0u ? 1u : (count + FIT_FOOTPRINT_MAX - 1u) / FIT_FOOTPRINT_MAX;
         if (stride == 0u) stride = 1u;
@@ -487,10 +489,15 @@ static void footprint_gather(fit_state *st, const pose *ps, const float v[FIT_PA
                 owned++;
                 continue;
             }
-            if (pass == 1u && seen++ % stride == 0u && n < FIT_FOOTPRINT_MAX) st->fp_idx[n++] = i;
-            if (pass == 0u) count++;
+            if (pass == 0u) {
+                if (count < FIT_FOOTPRINT_MAX) st->fp_idx[count] = i;
+                count++;
+            } else if (seen++ % stride == 0u && n < FIT_FOOTPRINT_MAX) {
+                st->fp_idx[n++] = i;
+            }
         }
-        if (pass == 1u) st->fp_n = n;
+        st->fp_n = pass == 0u ? (count < FIT_FOOTPRINT_MAX ? count : FIT_FOOTPRINT_MAX) : n;
+        if (count <= FIT_FOOTPRINT_MAX) break; // stride 1: the first pass's list is the whole one
     }
     st->fp_owned = owned;
     st->ls_list = false; // the surface stage's list may hold points this one has not: its test again
