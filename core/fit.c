@@ -143,6 +143,7 @@ core_err fit_begin(fit_state *st, const fit_config *cfg, const bins *scan) {
     st->run = st->stage = 0;
     st->best_run = 0;
     st->refused_owners = 0;
+    st->refuse_chain = false;
     st->fallbacks = 0;
     st->mn.cost_valid = false;
     st->scaled = false;
@@ -267,11 +268,38 @@ static bool run_failed(const fit_state *st) {
     return st->mn.M > 0.5f * st->r_max;
 }
 
+// AUTO's first run failed (run_failed: h at its floor, or the template off the data) where more runs
+// would follow (yaw perturbations, other candidates). Over the acceptance corpus at seeds 2026, 7, 11,
+// 3 and 5 (2,030 cases) such a chain never ended in a correct measurement: every one was refused after
+// up to five whole fits but seed 3's bases/30, reported with a wrong h (0.026 for 0.229, at its floor). The fit is refused after the first run instead (seed 7's neg_flat/3: 4 fits,
+// 175.5 M instructions, for a refusal).
+static bool chain_refused(const fit_state *st, bool failed) {
+    return st->cfg.strategy == FIT_STRATEGY_AUTO && failed && st->run == 0u && st->run + 1u < st->runs_n;
+}
+
+// Ends the fit refused after a failed first run (chain_refused).
+static int refuse_collapsed(fit_state *st) {
+    fit_result *r = &st->result;
+    r->no_ridge_why = "the fit from the candidate's start fails (its height collapses to its floor, or the "
+                      "template leaves the data: nothing stands out as a ridge there; crop the scan to the "
+                      "feature, or give --start)";
+    r->evaluations = st->evals;
+    uint64_t n = now(st);
+    r->elapsed_us = n >= st->t0 ? n - st->t0 : 0u;
+    st->phase = FIT_PHASE_NO_RIDGE;
+    st->stop = r->stop = FIT_STOP_NO_RIDGE;
+    return CORE_ERR_NO_RIDGE;
+}
+
 static void end_run(fit_state *st, bool *more) {
     bool better = !st->best_valid || st->mn.cost < st->best_cost;
     bool failed = run_failed(st);
     if (better) save_run_best(st);
     *more = false;
+    if (chain_refused(st, failed)) {
+        st->refuse_chain = true;
+        return;
+    }
     // The runs after a failed one, until one as tall as the scan (start_as_tall): the best so far stands.
     if (st->cfg.strategy == FIT_STRATEGY_AUTO && failed && st->run + 1u < st->runs_n &&
         !start_as_tall(st, st->run + 1u)) {
@@ -438,6 +466,7 @@ int fit_step(fit_state *st, uint32_t evals_max) {
             bool more;
             end_run(st, &more);
             if (more) continue;
+            if (st->refuse_chain) return refuse_collapsed(st);
             return finish(st);
         }
     }
