@@ -12,6 +12,7 @@
 // the ridge points it no longer covers; the one-sided M alone rewards exactly that collapse.
 #include "fit_cover.h"    // fit_cover_cost, fit_cover_rows, fit_local_deriv, fit_profile_height_at, fit_profile_segment
 #include "fit_internal.h" // fit_state, fit_evaluate
+#include "fit_pairs.h"    // fit_pair_partner
 #include "fmath.h"        // fm_absf, fm_sqrtf
 #include "spline.h"       // spline_basis, SPLINE_ORDER
 
@@ -529,43 +530,64 @@ static float neighbour_gap2(const fit_state *st, uint32_t stride) {
 #define FIT_LS_SHAPE_PAIRS_MIN 32u
 #define FIT_LS_SHAPE_XVAR_MIN 1e-3f
 
+// The least-squares band the noise estimates read residuals in: the foot band left out (foot_band)
+// and the outlier cap, in the footprint's frame at pose ps.
+typedef struct noise_band {
+    footprint_frame f;
+    const pose *ps;
+    float hs, foot_lo, foot_hi, foot_y, cap;
+} noise_band;
+
+static void noise_band_of(const fit_state *st, const pose *ps, const float v[FIT_PARAMS_MAX], noise_band *nb) {
+    foot_band(st, v, &nb->hs, &nb->foot_lo, &nb->foot_hi, &nb->foot_y);
+    footprint_frame_of(v, &nb->f);
+    nb->ps = ps, nb->cap = st->ls_cap;
+}
+
+// The partner of list point j for the noise estimates (fit_pairs.h: its nearest in the base plane,
+// whatever its height), within the list's neighbour gap at `stride`; UINT32_MAX when none.
+static uint32_t noise_partner(const fit_state *st, const pose *ps, uint32_t j, uint32_t stride) {
+    const float normal[3] = {ps->R[2], ps->R[5], ps->R[8]};
+    float near2 = neighbour_gap2(st, stride);
+    return fit_pair_partner(st->scan, st->fp_idx, st->fp_n, stride, j, normal, near2, 2.0f * st->ls_cap);
+}
+
+// Scan point i's signed orthogonal residual *r (+ above the profile) and the cos^2 *c2 of the
+// profile's slope under it, for noise_shape; false when it is not in the least squares (outside it,
+// in the foot band, or capped: an outlier).
+static bool shape_residual(const fit_state *st, const noise_band *nb, uint32_t i, float *r, float *c2) {
+    float l[3], ly = 0.0f, lz = 0.0f, ny, nz;
+    uint32_t where = PROFILE_NEAR_CAP;
+    bool used = footprint_local(&nb->f, nb->ps, st->scan, i, l, &ly, &lz);
+    used = used && !(nb->hs * lz > nb->foot_lo && nb->hs * lz < nb->foot_hi && fm_absf(ly) < nb->foot_y);
+    float d = used ? profile_nearest(&st->ps, ly, lz, nb->cap, &where) : nb->cap;
+    if (!(d < nb->cap)) return false;
+    profile_near_point(&st->ps, where, ly, lz, &ny, &nz);
+    *r = lz >= nz ? d : -d, *c2 = 1.0f;
+    if (ly > st->ps.flat_lo && ly < st->ps.flat_hi) // on the bump: its segment's cos^2 = 1 / (1 + g'^2)
+        *c2 = 1.0f / (1.0f + segment_slope2(&st->ps, profile_segment(&st->ps, ly)));
+    return true;
+}
+
 // fit_footprint_noise_shape at pose ps (footprint gathered, st->ps the profile of v). Half the squared
 // difference of two neighbours' signed residuals is their noise's variance across the profile (the
 // misfit, smooth, cancels), s_u^2 (c^2 + eps (1 - c^2)) = a + b c^2: a line in c^2 whose value at 0 over
-// its value at 1 is eps.
+// its value at 1 is eps. A point's neighbour is its nearest in the base plane (noise_partner), never
+// its successor in the list: that shares its grid layer, so its height, and reads vertical noise low.
 static void noise_shape(fit_state *st, const pose *ps, const float v[FIT_PARAMS_MAX]) {
     st->ls_eps = 1.0f;
-    float hs, foot_lo, foot_hi, foot_y;
-    foot_band(st, v, &hs, &foot_lo, &foot_hi, &foot_y);
-    footprint_frame f;
-    footprint_frame_of(v, &f);
+    noise_band nb;
+    noise_band_of(st, ps, v, &nb);
     uint32_t stride = st->sub_n / (st->stage_sub ? st->stage_sub : 1u);
     if (stride == 0u) stride = 1u;
-    const float cap = st->ls_cap, near2 = neighbour_gap2(st, stride);
-    float n = 0.0f, sx = 0.0f, sxx = 0.0f, sq = 0.0f, sxq = 0.0f, r_prev = 0.0f, c2_prev = 1.0f, l_prev[2] = {0, 0};
-    bool have_prev = false;
+    float n = 0.0f, sx = 0.0f, sxx = 0.0f, sq = 0.0f, sxq = 0.0f;
     for (uint32_t j = 0; j < st->fp_n; j += stride) {
-        float l[3], ly = 0.0f, lz = 0.0f, ny, nz;
-        uint32_t where = PROFILE_NEAR_CAP;
-        bool used = footprint_local(&f, ps, st->scan, st->fp_idx[j], l, &ly, &lz);
-        used = used && !(hs * lz > foot_lo && hs * lz < foot_hi && fm_absf(ly) < foot_y);
-        float d = used ? profile_nearest(&st->ps, ly, lz, cap, &where) : cap;
-        if (!(d < cap)) { // outside the least squares or an outlier: breaks the chain of neighbours
-            have_prev = false;
-            continue;
-        }
-        profile_near_point(&st->ps, where, ly, lz, &ny, &nz);
-        float r = lz >= nz ? d : -d, c2 = 1.0f;
-        if (ly > st->ps.flat_lo && ly < st->ps.flat_hi) { // on the bump: its segment's cos^2 = 1 / (1 + g'^2)
-            uint32_t k = profile_segment(&st->ps, ly);
-            c2 = 1.0f / (1.0f + segment_slope2(&st->ps, k));
-        }
-        float dx = l[0] - l_prev[0], dy = l[1] - l_prev[1];
-        if (have_prev && dx * dx + dy * dy <= near2) {
-            float e = r - r_prev, q = 0.5f * e * e, x = 0.5f * (c2 + c2_prev);
-            n += 1.0f, sx += x, sxx += x * x, sq += q, sxq += x * q;
-        }
-        have_prev = true, r_prev = r, c2_prev = c2, l_prev[0] = l[0], l_prev[1] = l[1];
+        float r, c2, r_q, c2_q;
+        if (!shape_residual(st, &nb, st->fp_idx[j], &r, &c2)) continue;
+        uint32_t q = noise_partner(st, ps, j, stride);
+        if (q == UINT32_MAX || !shape_residual(st, &nb, st->fp_idx[q], &r_q, &c2_q)) continue;
+        float e = r - r_q, h = 0.5f * e * e, x = 0.5f * (c2 + c2_q);
+        n += 1.0f, sx += x, sxx += x * x, sq += h, sxq += x * h;
     }
     if (n < (float)FIT_LS_SHAPE_PAIRS_MIN) return;
     float mx = sx / n, mq = sq / n, vx = sxx / n - mx * mx;
@@ -951,45 +973,43 @@ float fit_profile_height_at(const fit_profile *pf, float y) {
     return ey > 0.0f ? pf->z[k] + (y - pf->y[k]) / ey * pf->ez[k] : pf->z[k];
 }
 
+// Scan point i's residual *r as the least squares weighs it (ls_residual, or the signed orthogonal
+// distance for isotropic noise), for fit_footprint_residual_stats; *base when it lies on the flat base,
+// where the model is exact and r is the noise alone. False when it is not in the least squares.
+static bool stats_residual(const fit_state *st, const noise_band *nb, uint32_t i, float *r, bool *base) {
+    float l[3], ly = 0.0f, lz = 0.0f, gy, gz, d = nb->cap;
+    *r = 0.0f;
+    bool used = footprint_local(&nb->f, nb->ps, st->scan, i, l, &ly, &lz);
+    used = used && !(nb->hs * lz > nb->foot_lo && nb->hs * lz < nb->foot_hi && fm_absf(ly) < nb->foot_y);
+    if (used && st->ls_eps < 1.0f) *r = ls_residual(st, &st->ps, ly, lz, &gy, &gz), d = fm_absf(*r);
+    else if (used) d = profile_distance(st, ly, lz, nb->cap), *r = lz >= fit_profile_height_at(&st->ps, ly) ? d : -d;
+    *base = ly <= st->ps.flat_lo || ly >= st->ps.flat_hi;
+    return d < nb->cap;
+}
+
 core_err fit_footprint_residual_stats(fit_state *st, const float v[FIT_PARAMS_MAX], fit_residual_stats *out) {
     out->n = 0, out->pairs = 0;
     out->ss = 0.0f, out->rho = 0.0f;
     pose ps;
     if (!feasible(st, v, &ps)) return CORE_OK;
-    float hs, foot_lo, foot_hi, foot_y;
-    foot_band(st, v, &hs, &foot_lo, &foot_hi, &foot_y);
     if (!footprint_covers(st, &ps, v)) footprint_gather(st, &ps, v);
     profile_scale(st, v[FIT_H], v[FIT_W], v[FIT_S]);
-    const bins *b = st->scan;
-    footprint_frame f;
-    footprint_frame_of(v, &f);
-    const float cap = st->ls_cap, near2 = neighbour_gap2(st, 1u);
-    float ss = 0.0f, s_pp = 0.0f, s_00 = 0.0f, s_11 = 0.0f, r_prev = 0.0f, l_prev[2] = {0.0f, 0.0f};
-    uint32_t n = 0, pairs = 0, i_prev = UINT32_MAX;
+    noise_band nb;
+    noise_band_of(st, &ps, v, &nb);
+    float ss = 0.0f, s_pp = 0.0f, s_00 = 0.0f, s_11 = 0.0f;
+    uint32_t n = 0, pairs = 0;
     for (uint32_t j = 0; j < st->fp_n; j++) {
-        float l[3], ly = 0.0f, lz = 0.0f;
-        uint32_t i = st->fp_idx[j];
-        bool used = footprint_local(&f, &ps, b, i, l, &ly, &lz);
-        float zl = hs * lz;
-        used = used && !(zl > foot_lo && zl < foot_hi && fm_absf(ly) < foot_y);
-        float gy, gz, r = 0.0f, d = cap;
-        if (used && st->ls_eps < 1.0f) r = ls_residual(st, &st->ps, ly, lz, &gy, &gz), d = fm_absf(r);
-        else if (used) d = profile_distance(st, ly, lz, cap), r = lz >= fit_profile_height_at(&st->ps, ly) ? d : -d;
-        if (!(d < cap)) { // not in the least squares (or capped: an outlier): breaks the chain of neighbours
-            i_prev = UINT32_MAX;
-            continue;
-        }
+        float r, r_q;
+        bool base, base_q;
+        if (!stats_residual(st, &nb, st->fp_idx[j], &r, &base)) continue;
         ss += r * r;
         n++;
-        // In-plane distance only: a 3D one would prefer pairs of similar noise (similar heights).
-        float dx = l[0] - l_prev[0], dy = l[1] - l_prev[1];
-        bool base = ly <= st->ps.flat_lo || ly >= st->ps.flat_hi; // the model is exact there: noise alone
-        if (!base) {
-            i_prev = UINT32_MAX;
-            continue;
-        }
-        if (i_prev != UINT32_MAX && dx * dx + dy * dy <= near2) s_pp += r * r_prev, s_00 += r_prev * r_prev, s_11 += r * r, pairs++;
-        i_prev = i, r_prev = r, l_prev[0] = l[0], l_prev[1] = l[1];
+        if (!base) continue;
+        // The nearest neighbour in the base plane (a 3D one, or the list's next, would prefer pairs
+        // of similar noise: similar heights).
+        uint32_t q = noise_partner(st, &ps, j, 1u);
+        if (q == UINT32_MAX || !stats_residual(st, &nb, st->fp_idx[q], &r_q, &base_q) || !base_q) continue;
+        s_pp += r * r_q, s_00 += r_q * r_q, s_11 += r * r, pairs++;
     }
     out->n = n, out->ss = ss, out->pairs = pairs;
     out->rho = s_00 > 0.0f && s_11 > 0.0f ? s_pp / fm_sqrtf(s_00 * s_11) : 0.0f;

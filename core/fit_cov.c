@@ -21,8 +21,8 @@
 // freedom.
 //
 // Neighbouring points are not always independent (a laser stripe's points share one camera frame, a
-// smoothed height map its kernel): the lag-1 correlation rho of the signed residuals along the scan
-// order (fit_footprint_residual_stats) gives the effective count N_eff = N (1 - rho) / (1 + rho) of an
+// smoothed height map its kernel): the lag-1 correlation rho of the signed residuals between
+// neighbours in the base plane (fit_footprint_residual_stats) gives the effective count N_eff = N (1 - rho) / (1 + rho) of an
 // AR(1) series, which scales V and the degrees of freedom (N - np) by N_eff / N; rho <= 0, within chance
 // of 0, or too few pairs: N_eff = N. The coverage factor is Student's t at 95 % for those degrees of
 // freedom (GUM G.3); below one it is t(0.975; 1).

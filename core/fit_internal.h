@@ -43,11 +43,11 @@ core_err fit_footprint_normal_eq(fit_state *st, const float v[FIT_PARAMS_MAX], u
                                  float b[FIT_PARAMS_MAX]);
 // The noise's shape for the footprint's least squares at v (st->ls_eps): the variance across the base
 // normal over the variance along it, from the half squared differences of neighbouring points' signed
-// residuals regressed on (n . u)^2 (n the profile's normal under them, u the base normal), over the
-// footprint list at the stage's stride; in [FIT_LS_EPS_MIN, 1], and 1 (isotropic: unweighted) when the
-// pairs do not decide it (too few, too little slope among them, no variance along u). fit_cost.c's
-// surface stages take it at their first evaluation; the covariance's passes at the optimum. Not
-// counted as an evaluation. Returns CORE_OK (ls_eps 1 when v is infeasible).
+// residuals (neighbours in the base plane, fit_pairs.h) regressed on (n . u)^2 (n the profile's normal
+// under them, u the base normal), over the footprint list at the stage's stride; in [FIT_LS_EPS_MIN, 1],
+// and 1 (isotropic: unweighted) when the pairs do not decide it (too few, too little slope among them,
+// no variance along u). fit_cost.c's surface stages take it at their first evaluation; the
+// covariance's passes at the optimum. Not counted as an evaluation. Returns CORE_OK (ls_eps 1 when v is infeasible).
 core_err fit_footprint_noise_shape(fit_state *st, const float v[FIT_PARAMS_MAX]);
 // The pass of fit_footprint_normal_eq (stride as the caller sets it) with each row's own residual: for
 // the two np-vectors u[0..np-1], u[np..2np-1], acc[k] = sum over its points of r^2 (J u_k)^2 (k = 0,
@@ -58,11 +58,11 @@ core_err fit_footprint_noise_rows(fit_state *st, const float v[FIT_PARAMS_MAX], 
                                   const uint8_t idx[FIT_PARAMS_MAX], const float u[2 * FIT_PARAMS_MAX], float acc[4]);
 // The residuals of the footprint's least squares at v, over the points fit_footprint_normal_eq uses
 // (whole list, stride 1; capped points left out): their count, sum of squares, and the lag-1
-// correlation of the signed residuals (+ above the profile) between consecutive list points (the scan's
-// order: along a scan line) on the flat base beside the profile, where the model is exact and the
-// residuals are the noise alone (a misfit of the profile is smooth, and would pass for dependent
-// noise), that lie within FIT_NEIGHBOUR_GAP of the list's own point gaps of each other in the base
-// plane (pairs: how many).
+// correlation of the signed residuals (+ above the profile) between each list point and its nearest
+// list point in the base plane (fit_pairs.h: whatever grid layer its height fell into; the list's
+// successor shares the point's layer, so its height) on the flat base beside the profile, where the
+// model is exact and the residuals are the noise alone (a misfit of the profile is smooth, and would
+// pass for dependent noise), within FIT_NEIGHBOUR_GAP of the list's own point gaps (pairs: how many).
 // Not counted as an evaluation. Zeros when v is infeasible. Returns CORE_OK.
 #define FIT_NEIGHBOUR_GAP 1.5f
 typedef struct fit_residual_stats {

@@ -1,0 +1,62 @@
+// Neighbour pairs by in-plane position (see fit_pairs.h).
+#include "fit_pairs.h" // fit_pair_partner, FIT_PAIR_LAYERS_MAX, FIT_PAIR_COLUMNS_MAX
+#include "fmath.h"     // fm_sqrtf
+
+// First position in list[0..n) (ascending) whose index is >= key: bisection, <= 33 steps for 32 bits.
+static uint32_t lower_bound(const uint32_t *list, uint32_t n, uint32_t key) {
+    uint32_t lo = 0u, hi = n;
+    while (lo < hi) {
+        uint32_t mid = lo + (hi - lo) / 2u;
+        if (list[mid] < key) lo = mid + 1u;
+        else hi = mid;
+    }
+    return lo;
+}
+
+// The point's cell along one axis (clamped as bins_build clamps it).
+static uint32_t axis_cell(float v, float lo, float inv, uint32_t cells) {
+    float g = (v - lo) * inv;
+    if (!(g > 0.0f)) return 0u;
+    if (g >= (float)cells) return cells - 1u;
+    uint32_t i = (uint32_t)g;
+    return i < cells ? i : cells - 1u;
+}
+
+// How many cells of edge `cell` cover `dist`, at most `max`.
+static uint32_t reach_cells(float dist, float cell, uint32_t max) {
+    if (!(cell > 0.0f) || !(dist < (float)max * cell)) return max;
+    uint32_t k = (uint32_t)(dist / cell) + 1u;
+    return k < max ? k : max;
+}
+
+uint32_t fit_pair_partner(const bins *b, const uint32_t *list, uint32_t n, uint32_t stride, uint32_t pos,
+                          const float normal[3], float near2, float reach_z) {
+    uint32_t i = list[pos], best = UINT32_MAX;
+    float px = b->x[i], py = b->y[i], pz = b->z[i], best2 = near2, near = fm_sqrtf(near2);
+    uint32_t c[3], r[3];
+    c[0] = axis_cell(px, b->lo[0], b->inv_cell[0], b->nx);
+    c[1] = axis_cell(py, b->lo[1], b->inv_cell[1], b->ny);
+    c[2] = axis_cell(pz, b->lo[2], b->inv_cell[2], b->nz);
+    r[0] = reach_cells(near, b->cell[0], FIT_PAIR_COLUMNS_MAX);
+    r[1] = reach_cells(near, b->cell[1], FIT_PAIR_COLUMNS_MAX);
+    r[2] = reach_cells(reach_z + near, b->cell[2], FIT_PAIR_LAYERS_MAX);
+    uint32_t x0 = c[0] > r[0] ? c[0] - r[0] : 0u, x1 = c[0] + r[0] < b->nx ? c[0] + r[0] : b->nx - 1u;
+    uint32_t y0 = c[1] > r[1] ? c[1] - r[1] : 0u, y1 = c[1] + r[1] < b->ny ? c[1] + r[1] : b->ny - 1u;
+    uint32_t z0 = c[2] > r[2] ? c[2] - r[2] : 0u, z1 = c[2] + r[2] < b->nz ? c[2] + r[2] : b->nz - 1u;
+    for (uint32_t iz = z0; iz <= z1; iz++) {     // <= 2 FIT_PAIR_LAYERS_MAX + 1 layers
+        for (uint32_t iy = y0; iy <= y1; iy++) { // <= 2 FIT_PAIR_COLUMNS_MAX + 1 rows
+            uint32_t row = (iz * b->ny + iy) * b->nx; // a row's cells x0..x1: one run of indices
+            uint32_t lo = lower_bound(list, n, b->cell_start[row + x0]);
+            uint32_t hi = lower_bound(list, n, b->cell_start[row + x1 + 1u]);
+            for (uint32_t p = lo + (stride - lo % stride) % stride; p < hi; p += stride) {
+                if (p == pos) continue;
+                uint32_t q = list[p];
+                float dx = b->x[q] - px, dy = b->y[q] - py, dz = b->z[q] - pz;
+                float along = dx * normal[0] + dy * normal[1] + dz * normal[2];
+                float d2 = dx * dx + dy * dy + dz * dz - along * along;
+                if (d2 < best2) best2 = d2, best = p;
+            }
+        }
+    }
+    return best;
+}
