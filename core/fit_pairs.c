@@ -29,9 +29,21 @@ static uint32_t reach_cells(float dist, float cell, uint32_t max) {
     return k < max ? k : max;
 }
 
+// The squared distance of scan points i and q in the plane normal to `normal`.
+static float plane_dist2(const bins *b, uint32_t i, uint32_t q, const float normal[3]) {
+    float dx = b->x[q] - b->x[i], dy = b->y[q] - b->y[i], dz = b->z[q] - b->z[i];
+    float along = dx * normal[0] + dy * normal[1] + dz * normal[2];
+    return dx * dx + dy * dy + dz * dz - along * along;
+}
+
 uint32_t fit_pair_partner(const bins *b, const uint32_t *list, uint32_t n, uint32_t stride, uint32_t pos,
                           const float normal[3], float near2, float reach_z) {
     uint32_t i = list[pos], best = UINT32_MAX;
+    if (stride == 0u) stride = 1u;
+    if (b->nz == 1u) { // one layer: the list's order within a cell is the scan's, which no height selects
+        uint32_t q = pos + stride;
+        return q < n && q > pos && plane_dist2(b, i, list[q], normal) <= near2 ? q : UINT32_MAX;
+    }
     float px = b->x[i], py = b->y[i], pz = b->z[i], best2 = near2, near = fm_sqrtf(near2);
     uint32_t c[3], r[3];
     c[0] = axis_cell(px, b->lo[0], b->inv_cell[0], b->nx);
@@ -50,10 +62,7 @@ uint32_t fit_pair_partner(const bins *b, const uint32_t *list, uint32_t n, uint3
             uint32_t hi = lower_bound(list, n, b->cell_start[row + x1 + 1u]);
             for (uint32_t p = lo + (stride - lo % stride) % stride; p < hi; p += stride) {
                 if (p == pos) continue;
-                uint32_t q = list[p];
-                float dx = b->x[q] - px, dy = b->y[q] - py, dz = b->z[q] - pz;
-                float along = dx * normal[0] + dy * normal[1] + dz * normal[2];
-                float d2 = dx * dx + dy * dy + dz * dz - along * along;
+                float d2 = plane_dist2(b, i, list[p], normal);
                 if (d2 < best2) best2 = d2, best = p;
             }
         }

@@ -16,9 +16,13 @@
 // neighbour lies a few cells away).
 #define FIT_PAIR_COLUMNS_MAX 3u
 
-// Position (in list[0..n)) of the partner of list[pos]: among the positions p with p % stride == 0,
-// p != pos, the one nearest to it in the plane normal to `normal` (unit, scan frame), if within
-// sqrt(near2) of it; UINT32_MAX when none is. list must be ascending (the bins' cell order: a cell's
+// Position (in list[0..n)) of the partner of list[pos]: on a grid of one layer (b->nz == 1) the list's
+// next point at `stride`, pos + stride (the list's order within a cell is the scan's own, which no
+// coordinate selects); on several layers, among the positions p with p % stride == 0, p != pos, the
+// one nearest to it in the plane normal to `normal` (unit, scan frame). Either only if within
+// sqrt(near2) of it in that plane; UINT32_MAX when none is. (The nearest is chosen by its in-plane
+// position, which noise along an oblique ray moves too: a pair so chosen under-reads such noise a
+// little, so it is kept to the grids where the list's order pairs by height.) list must be ascending (the bins' cell order: a cell's
 // points are a contiguous run of indices); the search covers the cells within sqrt(near2) across and
 // reach_z along z (both clamped to the *_MAX above), so a partner is chosen by its in-plane position
 // alone, whatever grid layer its height fell into. Consecutive points of the list share a layer, and
