@@ -544,8 +544,9 @@ static void noise_band_of(const fit_state *st, const pose *ps, const float v[FIT
     nb->ps = ps, nb->cap = st->ls_cap;
 }
 
-// The partner of list point j for the noise estimates (fit_pairs.h: its nearest in the base plane,
-// whatever its height), within the list's neighbour gap at `stride`; UINT32_MAX when none.
+// The partner of list point j for the noise estimates (fit_pairs.h: the list's next on a single-layer
+// grid, else its nearest in the base plane whatever its height), within the list's neighbour gap at
+// `stride`; UINT32_MAX when none.
 static uint32_t noise_partner(const fit_state *st, const pose *ps, uint32_t j, uint32_t stride) {
     const float normal[3] = {ps->R[2], ps->R[5], ps->R[8]};
     float near2 = neighbour_gap2(st, stride);
@@ -572,8 +573,9 @@ static bool shape_residual(const fit_state *st, const noise_band *nb, uint32_t i
 // fit_footprint_noise_shape at pose ps (footprint gathered, st->ps the profile of v). Half the squared
 // difference of two neighbours' signed residuals is their noise's variance across the profile (the
 // misfit, smooth, cancels), s_u^2 (c^2 + eps (1 - c^2)) = a + b c^2: a line in c^2 whose value at 0 over
-// its value at 1 is eps. A point's neighbour is its nearest in the base plane (noise_partner), never
-// its successor in the list: that shares its grid layer, so its height, and reads vertical noise low.
+// its value at 1 is eps. On a grid of several layers a point's neighbour is its nearest in the base
+// plane (noise_partner), not its successor in the list: that shares its grid layer, so its height, and
+// read vertical noise low (as isotropic, and as correlated in fit_footprint_residual_stats).
 static void noise_shape(fit_state *st, const pose *ps, const float v[FIT_PARAMS_MAX]) {
     st->ls_eps = 1.0f;
     noise_band nb;
