@@ -27,8 +27,9 @@
 #define TEMPLATE_POINTS_MAX 4096u
 #endif
 #define TEMPLATE_POINTS_DEFAULT 1300u
-// The paper's ridge: 11 profile control points, 20 rows along the trajectory.
-#define RIDGE_PROFILE_CPS 11u
+// The ridge: 12 profile control points (the paper has 11; an even count puts the crest mid-span:
+// core/ridge_profile.c), 20 rows along the trajectory.
+#define RIDGE_PROFILE_CPS 12u
 #define RIDGE_ROWS 20u
 // Dense polyline of the (possibly tip-dilated) profile.
 #ifndef RIDGE_PROFILE_SAMPLES_MAX

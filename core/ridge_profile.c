@@ -6,35 +6,47 @@
 #include <float.h>  // FLT_MAX
 #include <stdbool.h> // bool
 
-// Bump control points as multiples of w (outermost first), and the shoulder height as a fraction of
-// h. Chosen (once, offline, by a least-squares fit) so the curve stays within 0.36% of h of the
-// cosine bump h (1 + cos(pi y / w)) / 2, then scaled so that the FWHM is exactly w: with the y of
-// these points fixed multiples of w and the z multiples of h, the bump is one shape scaled by w and h,
-// so the calibration holds for every w and h (measured here: |FWHM / w - 1| < 1e-6 in float).
-static const float PROFILE_Y_OVER_W[4] = {1.077872607f, 1.047931701f, 0.898227172f, 0.643729473f};
-#define PROFILE_SHOULDER_OVER_H 0.214f
+// The profile has 12 control points: the end, three on the base, the shoulder and the crest pair on
+// each side. An even count puts the crest in the middle of the central span, where the curve is a
+// single cubic: the paper's 11 points put it on a knot, where a cubic B-spline's third derivative
+// jumps (its crest is h - a y^2 - b |y|^3, a cosine's h - a y^2 + c y^4), and no table of those could
+// take a cosine's crest (the AUTO fit read it h +0.24 %).
+// Each table below has six numbers: the five bump points' y over w (outermost first) and the shoulder's
+// z over h; the crest pair's z then makes the crest exactly h. How they were chosen (offline, once, by a
+// Python/SciPy script kept outside the product: the clamped uniform cubic B-spline of these controls,
+// the target profile sampled at 801 points uniform in y over +-1.6 of its FWHM, as a height map scans
+// it): for a table, the member's scale in h and in w and its base height are fitted by least squares of
+// the orthogonal distances to the target (what the fit does); a Nelder-Mead on the table then makes the
+// member so fitted READ the target's h and FWHM (ridge_measure), the rms distance second, each y kept
+// at or inside the one before (cy non-decreasing).
+// - PROFILE_Y_OVER_W / PROFILE_SHOULDER_OVER_H (s = 0), the raised cosine h (1 + cos(pi y / w)) / 2:
+//   reads h and w within 1e-5, rms 2.2e-4 h (the rms-best table reads w +0.09 %); then the y are
+//   scaled so that the FWHM is exactly w (measured here: |FWHM / w - 1| < 1e-6 in float). The
+//   curve is exactly z = 0 beyond |y| = 1.0108 w (ridge.h).
+// - PROFILE_LONG (s = -1), the gaussian of FWHM w: the outermost point kept within 1.66 w (the wings'
+//   least width grows with it: ridge_a_over_w_min; the gaussian is 5e-4 of its crest there); reads h
+//   and w within 1e-5, rms 5.5e-4 h.
+// - PROFILE_FULL (s = 1), the semicircle of radius h on the base (FWHM sqrt(3) h): the objective is
+//   the worst reading over four scans of it, the dense one and rows at 0.2 h and 0.13 h spacing with a
+//   row ON the foot (phase 0; 0.2 h also at phase 1/2), because a row on the foot lies under the
+//   member's wall wherever the member meets the base away from the circle's foot, and pulls w in (the
+//   11-point bead end met the base 1.5 % of h outside it: w -1.6 % on a 0.3 mm grid along a bead of
+//   radius 1.5 mm). The three base points nearly coincide: an (almost) sharp corner at the foot, which
+//   a bead has. Worst reading 0.20 %, on the rows through the foot; 0.02 % dense; rms 1.0e-3 h.
+// - The middle controls are the straight lines' means (the paths are straight from the default to each
+//   end): a table between two tables that keep their y in order keeps them in order too.
+#define PROFILE_BUMP_N 5u
+static const float PROFILE_Y_OVER_W[PROFILE_BUMP_N] = {1.036724f, 1.03642f, 0.88232f, 0.629119f, 0.192599f};
+#define PROFILE_SHOULDER_OVER_H 0.262647f
 
-// The ends of the fullness morph and the middle controls of the paths to them. Each table: the four
-// bump points' y over w (outermost first), then the shoulder over h. Between the default (s = 0) and
-// an end the table follows a quadratic Bezier path through the side's *_MID control.
-// - PROFILE_FULL (s = 1): the least-squares fit (once, offline; the three outer bump points kept at
-//   z = 0 so the wings stay exactly flat whatever a) closest to a semicircle of radius h on the base:
-//   rms distance 0.011 h, FWHM within 0.1 % of w. The cusp-like cluster at 0.586 w makes the bead's
-//   steep foot.
-// - PROFILE_LONG (s = -1), for a gaussian: the outer bump points reach out to 1.63 w (the wings'
-//   least width grows with them: ridge_a_over_w_min), where a gaussian of FWHM w has fallen to 0.3 % of
-//   its crest.
-// - PROFILE_FULL_MID bends the path near s = 0 towards a raised cosine (the default bump fits one only
-//   to 0.36 % of h).
-// LONG and FULL_MID were chosen offline (Nelder-Mead on the table entries, the cosine- and gaussian-
-// ridge scans of sim/synth_cases.c at two grids, poses and aspect ratios, noise-free, ideal scanner) so
-// that the AUTO fit's MEASURED h and w (ridge_measure) come out at the truth: within 0.03 % for the
-// gaussian, h +0.2 % and w within 0.02 % for the cosine. LONG_MID is the straight line's mean.
-#define PROFILE_TABLE_N 5u
-static const float PROFILE_FULL[PROFILE_TABLE_N] = {0.647362f, 0.585792f, 0.585697f, 0.503490f, 0.717581f};
-static const float PROFILE_FULL_MID[PROFILE_TABLE_N] = {0.986423f, 0.920513f, 0.827365f, 0.569565f, 0.357413f};
-static const float PROFILE_LONG[PROFILE_TABLE_N] = {1.625438f, 1.415581f, 1.246002f, 0.644962f, 0.122258f};
-static const float PROFILE_LONG_MID[PROFILE_TABLE_N] = {1.351655f, 1.231756f, 1.072115f, 0.644346f, 0.168129f};
+// The ends of the fullness morph and the middle controls of the paths to them (each table as above).
+// Between the default (s = 0) and an end the table follows a quadratic Bezier path through the side's
+// *_MID control.
+#define PROFILE_TABLE_N (PROFILE_BUMP_N + 1u)
+static const float PROFILE_FULL[PROFILE_TABLE_N] = {0.579186f, 0.578943f, 0.578887f, 0.541619f, 0.234763f, 0.509643f};
+static const float PROFILE_FULL_MID[PROFILE_TABLE_N] = {0.807955f, 0.807682f, 0.730603f, 0.585369f, 0.213681f, 0.386145f};
+static const float PROFILE_LONG[PROFILE_TABLE_N] = {1.653180f, 1.551974f, 1.369719f, 0.729064f, 0.190645f, 0.057967f};
+static const float PROFILE_LONG_MID[PROFILE_TABLE_N] = {1.344952f, 1.294197f, 1.126019f, 0.679091f, 0.191622f, 0.160307f};
 
 // Entry k of the morphed table at fullness s (s != 0): the quadratic Bezier from the default table
 // through the side's middle control to its end.
@@ -42,7 +54,7 @@ static float profile_morph(float s, uint32_t k) {
     const float *mid = s < 0.0f ? PROFILE_LONG_MID : PROFILE_FULL_MID;
     const float *end = s < 0.0f ? PROFILE_LONG : PROFILE_FULL;
     const float t = fm_minf(fm_absf(s), 1.0f), u = 1.0f - t;
-    const float base = k < 4u ? PROFILE_Y_OVER_W[k] : PROFILE_SHOULDER_OVER_H;
+    const float base = k < PROFILE_BUMP_N ? PROFILE_Y_OVER_W[k] : PROFILE_SHOULDER_OVER_H;
     return u * u * base + 2.0f * t * u * mid[k] + t * t * end[k];
 }
 
@@ -53,26 +65,27 @@ void ridge_profile_controls(float h, float w, float a, float cy[RIDGE_PROFILE_CP
 
 void ridge_profile_controls_full(float h, float w, float a, float s, float cy[RIDGE_PROFILE_CPS],
                                  float cz[RIDGE_PROFILE_CPS]) {
-    const uint32_t mid = RIDGE_PROFILE_CPS / 2u; // 5
+    const uint32_t last = RIDGE_PROFILE_CPS - 1u; // 11
     cy[0] = -0.5f * a;
-    cy[RIDGE_PROFILE_CPS - 1u] = 0.5f * a;
+    cy[last] = 0.5f * a;
     cz[0] = 0.0f;
-    cz[RIDGE_PROFILE_CPS - 1u] = 0.0f;
-    for (uint32_t i = 0u; i < 4u; i++) {
+    cz[last] = 0.0f;
+    for (uint32_t i = 0u; i < PROFILE_BUMP_N; i++) {
         // s == 0 takes the cosine-like table as it is (bit-identical to the shape before the morph).
         float yw = s == 0.0f ? PROFILE_Y_OVER_W[i] : profile_morph(s, i);
         cy[1u + i] = -w * yw;
-        cy[RIDGE_PROFILE_CPS - 2u - i] = w * yw;
+        cy[last - 1u - i] = w * yw;
         cz[1u + i] = 0.0f;
-        cz[RIDGE_PROFILE_CPS - 2u - i] = 0.0f;
+        cz[last - 1u - i] = 0.0f;
     }
-    // Shoulders, then the centre value that puts the curve at the middle knot exactly at h:
-    // z(1/2) = (z4 + 4 z5 + z6) / 6 (uniform interior basis 1/6, 4/6, 1/6).
-    float zs = (s == 0.0f ? PROFILE_SHOULDER_OVER_H : profile_morph(s, 4u)) * h;
-    cz[mid - 1u] = zs;
-    cz[mid + 1u] = zs;
-    cz[mid] = (6.0f * h - 2.0f * zs) / 4.0f;
-    cy[mid] = 0.0f;
+    // Shoulders (points 4 and 7), then the crest pair's value that puts the curve at the middle of
+    // the central span exactly at h: z(1/2) = (z4 + 23 z5 + 23 z6 + z7) / 48 (uniform interior span).
+    float zs = (s == 0.0f ? PROFILE_SHOULDER_OVER_H : profile_morph(s, PROFILE_BUMP_N)) * h;
+    float zc = (48.0f * h - 2.0f * zs) / 46.0f;
+    cz[4] = zs;
+    cz[last - 4u] = zs;
+    cz[5] = zc;
+    cz[last - 5u] = zc;
 }
 
 float ridge_a_over_w_min(float s) {
@@ -80,7 +93,7 @@ float ridge_a_over_w_min(float s) {
     return RIDGE_A_OVER_W_MIN * fm_maxf(1.0f, profile_morph(s, 0u) / PROFILE_Y_OVER_W[0]);
 }
 
-_Static_assert(RIDGE_PROFILE_CPS == 11u, "the profile layout above is written for 11 control points");
+_Static_assert(RIDGE_PROFILE_CPS == 12u, "the profile layout above is written for 12 control points");
 
 // Curve point of the profile at t.
 static void profile_eval(const float *cy, const float *cz, float t, float *y, float *z) {

@@ -27,8 +27,8 @@ static ridge_template T1, T2; // large: static
 static double ref_knot(int i) {
     int k = i - 3;
     if (k < 0) k = 0;
-    if (k > 8) k = 8;
-    return k / 8.0;
+    if (k > (int)RIDGE_PROFILE_CPS - 3) k = (int)RIDGE_PROFILE_CPS - 3;
+    return k / (double)(RIDGE_PROFILE_CPS - 3);
 }
 static double ref_basis(int i, int p, double t) {
     if (p == 0) {
@@ -42,7 +42,7 @@ static double ref_basis(int i, int p, double t) {
 }
 static void ref_curve(const float *cy, const float *cz, double t, double *y, double *z) {
     *y = *z = 0.0;
-    for (int i = 0; i < 11; i++) {
+    for (int i = 0; i < (int)RIDGE_PROFILE_CPS; i++) {
         double b = ref_basis(i, 3, t);
         *y += b * cy[i];
         *z += b * cz[i];
@@ -100,7 +100,7 @@ static void measure_equals_build(void) {
                 worst_h = fmax(worst_h, fabs(h / hs[i] - 1.0));
                 worst_w = fmax(worst_w, fabs(w / ws[j] - 1.0));
                 // Independently: crest and half-height crossings of the reference curve in double.
-                float cy[11], cz[11];
+                float cy[RIDGE_PROFILE_CPS], cz[RIDGE_PROFILE_CPS];
                 ridge_profile_controls(hs[i], ws[j], as[k] * ws[j], cy, cz);
                 double yl = 0, yr = 0, y, z, zmax = 0;
                 const int K = 20000;
@@ -145,8 +145,8 @@ static void measure_on_sampled_polyline(void) {
 static void measure_foreign_controls(void) {
     // An asymmetric bump on a raised base: base 0.5, crest found by refinement, FWHM from the
     // reference curve.
-    const float cy[11] = {-6, -4, -3, -2.2f, -1.5f, -0.4f, 0.3f, 1.0f, 2.5f, 4, 6};
-    const float cz[11] = {0.5f, 0.5f, 0.5f, 0.9f, 2.0f, 3.1f, 2.2f, 1.2f, 0.5f, 0.5f, 0.5f};
+    const float cy[RIDGE_PROFILE_CPS] = {-6, -4, -3, -2.2f, -1.5f, -0.4f, 0.3f, 1.0f, 2.5f, 3.2f, 4, 6};
+    const float cz[RIDGE_PROFILE_CPS] = {0.5f, 0.5f, 0.5f, 0.9f, 2.0f, 3.1f, 2.2f, 1.2f, 0.7f, 0.5f, 0.5f, 0.5f};
     float h, w;
     CHECK(ridge_measure_controls(cy, cz, &h, &w) == CORE_OK);
     double y, z, zmax = -1e9, tmax = 0;
@@ -175,16 +175,16 @@ static void measure_foreign_controls(void) {
     ref_curve(cy, cz, lo, &yr, &z);
     CHECK_NEAR(h, href, 1e-5);
     CHECK_NEAR(w, yr - yl, 1e-5);
-    const float flat[11] = {0};
+    const float flat[RIDGE_PROFILE_CPS] = {0};
     CHECK(ridge_measure_controls(cy, flat, &h, &w) == CORE_ERR_DEGENERATE);
     // A monotone ramp never comes back down: no width.
-    const float ramp[11] = {0, 0, 0, 0.1f, 0.5f, 1, 1.5f, 2, 2, 2, 2};
+    const float ramp[RIDGE_PROFILE_CPS] = {0, 0, 0, 0.1f, 0.5f, 1, 1.5f, 2, 2, 2, 2, 2};
     CHECK(ridge_measure_controls(cy, ramp, &h, &w) == CORE_ERR_DEGENERATE);
 }
 
 static void profile_flat_outside_bump_and_symmetric(void) {
     const float w = 2.7f, h = 2.0f, a = 10.0f;
-    float cy[11], cz[11];
+    float cy[RIDGE_PROFILE_CPS], cz[RIDGE_PROFILE_CPS];
     ridge_profile_controls(h, w, a, cy, cz);
     double y, z, y2, z2;
     for (int q = 0; q <= 4000; q++) {
@@ -194,10 +194,10 @@ static void profile_flat_outside_bump_and_symmetric(void) {
         CHECK_NEAR(y, -y2, 1e-5);
         CHECK_NEAR(z, z2, 1e-5);
         CHECK(z >= -1e-7 && z <= h + 1e-5);
-        if (fabs(y) >= 1.031 * w) CHECK_NEAR(z, 0.0, 1e-7);
+        if (fabs(y) >= 1.011 * w) CHECK_NEAR(z, 0.0, 1e-7);
     }
     // Zero slope where it meets the base: z rises like the cube of the distance from the toe.
-    double toe = 1.0304661726 * w;
+    double toe = 1.0108126667 * w;
     CHECK(ref_z_at(cy, cz, toe - 0.01) < 1e-5 * h);
     CHECK(ref_z_at(cy, cz, toe - 0.3) > 1e-3 * h);
     CHECK(ref_z_at(cy, cz, -a / 2 + 0.01) == 0.0);
@@ -219,7 +219,7 @@ static void area_sampling_uniform_and_total(void) {
         double mean = sum / T1.m;
         CHECK(wmax <= mean * 1.001 && wmin >= mean * 0.999); // straight ridge: +-0.1% (exact cells)
         CHECK_NEAR(T1.area, sum, 1e-5 * sum);
-        float cy[11], cz[11];
+        float cy[RIDGE_PROFILE_CPS], cz[RIDGE_PROFILE_CPS];
         ridge_profile_controls(2.0f, 2.7f, 10.0f, cy, cz);
         double L = ref_arclength(cy, cz);
         CHECK_NEAR(T1.area, L * 20.0, 2e-5 * L * 20.0);
@@ -230,11 +230,11 @@ static void area_sampling_uniform_and_total(void) {
     ridge_shape s;
     ridge_shape_straight(&s, 3.0f, 2.0f, 8.0f, 20.0f);
     CHECK(ridge_sample(&s, 1300, &T1) == CORE_OK);
-    float cy[11], cz[11];
+    float cy[RIDGE_PROFILE_CPS], cz[RIDGE_PROFILE_CPS];
     ridge_profile_controls(3.0f, 2.0f, 8.0f, cy, cz);
     unsigned nk = 1300 / T1.rows; // the first row holds floor(m / rows) points
-    // Stretches in t: left wing (t < 1/8), left flank (1/8 .. 1/2): their arclengths by chords.
-    double t_cut[3] = {0.0, 0.125, 0.5};
+    // Stretches in t: left wing (t < 1/9, the first span), left flank (1/9 .. 1/2): their arclengths by chords.
+    double t_cut[3] = {0.0, 1.0 / 9.0, 0.5};
     for (int part = 0; part < 2; part++) {
         double A = 0, py, pz, y, z, ylo, yhi;
         ref_curve(cy, cz, t_cut[part], &py, &pz);
@@ -262,7 +262,7 @@ static void points_lie_on_surface(void) {
         ridge_shape s;
         ridge_shape_straight(&s, hs[c], 2.7f, 10.0f, 20.0f);
         CHECK(ridge_sample(&s, 1300, &T1) == CORE_OK);
-        float cy[11], cz[11];
+        float cy[RIDGE_PROFILE_CPS], cz[RIDGE_PROFILE_CPS];
         ridge_profile_controls(hs[c], 2.7f, 10.0f, cy, cz);
         double worst = 0, worst_poly = 0;
         for (unsigned i = 0; i < T1.m; i++) {
@@ -473,7 +473,7 @@ static void dilated_template_matches_brute_envelope(void) {
         s.probe = RIDGE_PROBE_VERTICAL;
         CHECK(ridge_sample(&s, 1300, &T2) == CORE_OK);
         CHECK(T1.prof_n == T2.prof_n);
-        float cy[11], cz[11];
+        float cy[RIDGE_PROFILE_CPS], cz[RIDGE_PROFILE_CPS];
         ridge_profile_controls(cs[c].h, cs[c].w, a, cy, cz);
         // Brute-force envelope of the dense reference curve (+ flat continuation beyond the ends).
         enum { K = 6000 };
@@ -491,7 +491,7 @@ static void dilated_template_matches_brute_envelope(void) {
             worst_lower = fmax(worst_lower, (ref_z_at(cy, cz, y) + r) - T1.prof_z[j]);
             CHECK(T2.prof_y[j] == T1.prof_y[j]);
             CHECK_NEAR(T2.prof_z[j], T1.prof_z[j] - r, 1e-6 * (1 + r));
-            if (fabs(y) > 1.031 * cs[c].w + r) CHECK_NEAR(T1.prof_z[j], r, 1e-6); // flat base
+            if (fabs(y) > 1.011 * cs[c].w + r) CHECK_NEAR(T1.prof_z[j], r, 1e-6); // flat base
         }
         printf("  h=%.1f w=%.1f r=%.1f: worst |envelope - brute force| = %.2e mm, profile+r above it by %.2e\n",
                cs[c].h, cs[c].w, r, worst, worst_lower);
@@ -605,7 +605,7 @@ static void m_invariant_under_rigid_motion(void) {
     // Synthetic scan: a slightly different ridge (h 2.2, w 2.5) on a 0.25 mm grid, with noise.
     ridge_shape truth;
     ridge_shape_straight(&truth, 2.2f, 2.5f, 12.0f, 24.0f);
-    float cy[11], cz[11];
+    float cy[RIDGE_PROFILE_CPS], cz[RIDGE_PROFILE_CPS];
     ridge_profile_controls(truth.h, truth.w, truth.a, cy, cz);
     unsigned n = 0;
     srand(5);
@@ -654,8 +654,8 @@ static void fullness_morph(void) {
         ridge_profile_controls_full(2.1f, 2.7f, 10.0f, ss[i], cy, cz);
         for (int k = 1; k <= 3; k++) CHECK(cz[k] == 0.0f && cz[RIDGE_PROFILE_CPS - 1 - k] == 0.0f);
         for (unsigned k = 1; k < RIDGE_PROFILE_CPS; k++) CHECK(cy[k] >= cy[k - 1]);
-        // The crest at the middle knot: (z4 + 4 z5 + z6) / 6 = h.
-        CHECK_NEAR((cz[4] + 4.0 * cz[5] + cz[6]) / 6.0, 2.1, 1e-5);
+        // The crest mid-span between the crest pair: (z4 + 23 z5 + 23 z6 + z7) / 48 = h.
+        CHECK_NEAR((cz[4] + 23.0 * (cz[5] + cz[6]) + cz[7]) / 48.0, 2.1, 1e-5);
     }
     const float h = 1.5f, w = (float)(sqrt(3.0) * 1.5);
     ridge_shape s;
