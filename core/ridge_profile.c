@@ -32,7 +32,10 @@
 //   member's wall wherever the member meets the base away from the circle's foot, and pulls w in (the
 //   11-point bead end met the base 1.5 % of h outside it: w -1.6 % on a 0.3 mm grid along a bead of
 //   radius 1.5 mm). The three base points nearly coincide: an (almost) sharp corner at the foot, which
-//   a bead has. Worst reading 0.20 %, on the rows through the foot; 0.02 % dense; rms 1.0e-3 h.
+//   a bead has. Worst reading over the four 0.20 % (dense: h -0.20 %, w +0.20 %; rows on the foot
+//   w -0.20 %), rms 1.0e-3 h; rows at other phases read up to 0.32 %: the 12-point family cannot take a
+//   semicircle's vertical foot (the table that reads the dense scan exactly reads w -0.9 % with a row
+//   on the foot), so the bead stays outside the 0.1 % (tests/test_profile_bias.c).
 // - The middle controls are the straight lines' means (the paths are straight from the default to each
 //   end): a table between two tables that keep their y in order keeps them in order too.
 #define PROFILE_BUMP_N 5u

@@ -2,29 +2,24 @@
 // noise-free, an ideal scan of a cosine, a gaussian and a semicircular (bead) ridge gives h and w (the
 // contract's crest height and FWHM, measured on the fitted profile) at the truth.
 // Method: the synthetic cases of sim/synth/synth_cases.c, each at its own size and at a second size, pose
-// and grid (aspect ratio h / w changes the fit's orthogonal distances, so one size alone would not do).
-// Tolerances, relative: the issue asks for 0.1 % in h and w. The gaussian meets it (the long-tailed end
-// of the fullness, s = -1); the cosine meets it in w, NOT in h (+0.24 %), the bead (s = 1) in neither
-// (w -1.6 % on the grid along the ridge, -0.2 % across it): both are asserted at their present state,
-// so that a regression shows. Cause, measured offline on the profile alone (the family's members
-// fitted by orthogonal least squares to the exact profile, the fit's foot band, h, w, base height
-// and fullness free): the 11-point profile's bump has five shape numbers (four control abscissae and
-// the shoulder), and its rms-best member to a raised cosine (rms 5e-4 h, a wiggle of +-0.2 % h along
-// the flank) reads the crest +0.21 % high under every point set tried (dense, coarse grids, with or
-// without the foot band, any table near it: a Nelder-Mead on the five numbers aiming at h and w
-// themselves stays at +0.21 %); its crest is 15 % more curved (-5.69 h / w^2 against -pi^2 / 2) and a
-// crest matched in curvature reads w +1.3 %. The crest sits on a knot (the centre control point),
-// where a cubic B-spline's third derivative jumps: its crest is h - a y^2 - b |y|^3, a cosine's
-// h - a y^2 + c y^4. More points with a centre control keep that (13 points: still +0.20 %); an even
-// count puts the crest mid-span, where the curve is analytic: 12 points (two crest controls at
-// +-0.218 w) reach h -0.04 %, w +0.07 % at rms 1.2e-4 h offline, and in this AUTO fit (that member
-// alone, no fullness) h -0.06 % / -0.02 %, w +0.06 % / +0.05 % on the two cosines below (the laser's
-// calibration set then meets the bias figures, h +0.02 %). Not made here: every fullness table
-// (the bead's and the gaussian's ends, the paths' middles) would have to be derived again for it and
-// the corpus run on it. The bead's steep foot falls between the grid's rows (0.3 mm; the wall from 0
-// to half height is 0.2 mm wide), so its residual misfit there moves w with the grid's phase (-0.8 %
-// to +0.1 % offline). Each figure fails for a family that cannot reach the shape: the cosine-like
-// bump alone reads the gaussian h -1.8 % w +2.4 %.
+// and grid (aspect ratio h / w changes the fit's orthogonal distances, so one size alone would not do);
+// the first of each on a grid along the ridge, the second across it at 61 deg.
+// Tolerances, relative: the issue asks for 0.1 % in h and w. The cosine (default member, s = 0) and the
+// gaussian (long-tailed end, s = -1) meet it (measured: cosine h +0.002 % / -0.009 %, w +0.057 % /
+// +0.025 %; gaussian h -0.035 % / +0.005 %, w -0.011 % / -0.020 %; the cosine on the grid along it at
+// six phases of the grid: h within 0.031 %, w +0.040 .. +0.070 %). Before, with the paper's 11 control
+// points, the cosine read h +0.24 %: its crest sat on a knot (the centre control point), where a cubic
+// B-spline's third derivative jumps, so no table could take a cosine's crest; 12 points put the crest
+// mid-span (core/ridge_profile.c, where the tables' derivation is). The bead (s = 1) does NOT meet it:
+// h -0.11 %, w -0.18 % along (a grid row on its foot), h -0.17 %, w +0.13 % across; asserted at 0.2 %
+// so that a regression shows. Cause: a cubic B-spline with flat wings cannot take a semicircle's
+// vertical foot; its best member misses the circle by up to 0.5 % of h near the foot and the
+// misfit, seen through a scan's few rows (ten across this bead), moves h and w with the grid's phase.
+// The 11-point bead end met the base 1.5 % of h outside the circle's foot, so a row on the foot (here:
+// 1.5 mm = 5 x 0.3 mm) lay under its wall and pulled w in by 1.6 %; the 12-point end's table is chosen
+// on the worst reading over scans with and without a row on the foot (ridge_profile.c), which brought
+// that case to -0.18 % at the price of the grid across (-0.17 % from +0.02 %). Each figure fails for a
+// family that cannot reach the shape: the cosine-like bump alone reads the gaussian h -1.8 % w +2.4 %.
 #include "tests/check.h"       // RUN, CHECK
 #include "tests/fit_harness.h" // fh_load, fh_config, fh_run, fh_compare
 
@@ -33,6 +28,7 @@ typedef struct bias_case {
     double h_scale, w_scale; // of the case's own h and w (a bead keeps its radius: w = 0)
     double angle_deg, grid;  // in-plane angle, grid step (mm)
     double h_tol, w_tol;     // relative
+    double offset;           // added to the case's ridge offset (mm): the grid's phase under the ridge
 } bias_case;
 
 static void clean_profile(const bias_case *b) {
@@ -41,6 +37,7 @@ static void clean_profile(const bias_case *b) {
     s.h *= b->h_scale, s.w *= b->w_scale;
     s.angle_deg = b->angle_deg;
     s.grid_step = b->grid;
+    s.ridge_offset += b->offset;
     s.noise_sigma = 0.0;
     synth_truth t;
     fit_result r;
@@ -57,25 +54,34 @@ static void run_cases(const bias_case *b, int n) {
 }
 
 static void gaussian(void) {
-    static const bias_case b[] = {{"gaussian", 1.0, 1.0, 0.0, 0.3, 0.001, 0.001},
-                                  {"gaussian", 0.6, 0.8, 61.0, 0.25, 0.001, 0.001}};
+    static const bias_case b[] = {{"gaussian", 1.0, 1.0, 0.0, 0.3, 0.001, 0.001, 0.0},
+                                  {"gaussian", 0.6, 0.8, 61.0, 0.25, 0.001, 0.001, 0.0}};
     run_cases(b, 2);
 }
 
 static void cosine(void) {
-    static const bias_case b[] = {{"cosine", 1.0, 1.0, 0.0, 0.3, 0.0025, 0.001},
-                                  {"cosine", 0.6, 0.8, 61.0, 0.25, 0.0025, 0.001}};
+    static const bias_case b[] = {{"cosine", 1.0, 1.0, 0.0, 0.3, 0.001, 0.001, 0.0},
+                                  {"cosine", 0.6, 0.8, 61.0, 0.25, 0.001, 0.001, 0.0}};
     run_cases(b, 2);
 }
 
+// The grid's phase under the ridge moves where the rows sample the member's misfit: five more phases of
+// the 0.3 mm grid along the cosine (0 is the first case above).
+static void cosine_grid_phases(void) {
+    bias_case b[5];
+    for (int k = 0; k < 5; k++) b[k] = (bias_case){"cosine", 1.0, 1.0, 0.0, 0.3, 0.001, 0.001, 0.05 * (k + 1)};
+    run_cases(b, 5);
+}
+
 static void bead(void) {
-    static const bias_case b[] = {{"bead", 1.0, 1.0, 0.0, 0.3, 0.005, 0.02}, {"bead", 1.0, 1.0, 61.0, 0.25, 0.005, 0.02}};
+    static const bias_case b[] = {{"bead", 1.0, 1.0, 0.0, 0.3, 0.002, 0.002, 0.0}, {"bead", 1.0, 1.0, 61.0, 0.25, 0.002, 0.002, 0.0}};
     run_cases(b, 2);
 }
 
 int main(void) {
     RUN(gaussian);
     RUN(cosine);
+    RUN(cosine_grid_phases);
     RUN(bead);
     CHECK_EXIT();
 }

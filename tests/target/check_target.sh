@@ -106,7 +106,8 @@ cat "$out/run.log"
 line=$(grep '^target m4f: h=' "$out/run.log")
 field() { echo "$line" | tr ' ' '\n' | sed -n "s/^$1=//p"; }
 host=$("$B/ridgefit" fit "$scan_file" --json)
-json() { echo "$host" | sed -n "s/.*\"$1\": \([-0-9.e+]*\).*/\1/p"; }
+# The first occurrence: the top-level (measured) h and w, not params' shape parameters, which come later.
+json() { echo "$host" | grep -o "\"$1\": [-0-9.e+]*" | head -n 1 | sed 's/.*: //'; }
 if [ -n "$line" ]; then
     for k in h w; do
         t=$(field $k) h=$(json $k)
