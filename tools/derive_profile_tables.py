@@ -1,0 +1,261 @@
+#!/usr/bin/python3
+"""Derive (and check) the ridge profile's fullness tables of core/ridge_profile.c.
+
+Offline, once per change of the profile family: NOT part of the build or the tests; the product and
+its tests need no Python. Needs Debian's python3-numpy and python3-scipy (/usr/bin/python3).
+
+The family (core/ridge_profile.c): a clamped uniform cubic B-spline of 12 control points; y of the end
+points +-a/2, five bump points per side at y = +-w * T[0..4] (outermost first) on the base (z = 0),
+the shoulder at z = T[5] * h, the crest pair at the z that puts the curve's middle at exactly h.
+A table T is judged as the fit judges it: a member of fixed T, free scale in h and w and base height,
+fitted by least squares of the orthogonal distances to the exact target profile; its READING is the
+height and the FWHM (ridge_measure) of that fitted member against the target's.
+
+  check                 the readings of the tables now in core/ridge_profile.c (parsed from the file)
+  derive default|long|full [--evals N] [--scratch]
+                        Nelder-Mead on the table (start: the table in the file, or with --scratch the
+                        rms-best table of a free least-squares fit); prints the table as C
+  mids                  the middle controls of the morph's paths (the straight lines' means)
+
+Run from the repository's top folder: /usr/bin/python3 tools/derive_profile_tables.py check
+"""
+import re
+import sys
+
+import numpy as np
+from scipy.interpolate import BSpline
+from scipy.optimize import least_squares, minimize
+from scipy.spatial import cKDTree
+
+CPS = 12
+KNOTS = np.r_[[0.0] * 4, np.arange(1, CPS - 3), [CPS - 3.0] * 4] / (CPS - 3.0)
+SOURCE = 'core/ridge_profile.c'
+
+
+def controls(tab, h=1.0, w=1.0, a=3.0):
+    y0, y1, y2, y3, y4, sh = tab
+    cy = np.array([-a / 2, -y0, -y1, -y2, -y3, -y4, y4, y3, y2, y1, y0, a / 2]) * np.r_[1, [w] * 10, 1]
+    zs = sh * h
+    zc = (48 * h - 2 * zs) / 46  # z(1/2) = (z4 + 23 z5 + 23 z6 + z7) / 48 = h
+    return cy, np.array([0, 0, 0, 0, zs, zc, zc, zs, 0, 0, 0, 0])
+
+
+def curve(tab, h=1.0, w=1.0, a=3.0, n=6001):
+    cy, cz = controls(tab, h, w, a)
+    t = np.linspace(0, 1, n)
+    return BSpline(KNOTS, cy, 3)(t), BSpline(KNOTS, cz, 3)(t)
+
+
+def measure(tab):
+    """Height and FWHM of the member (h = w = 1), as ridge_measure reads them."""
+    y, z = curve(tab, n=400001)
+    i = int(np.argmax(z))
+    h = z[i]
+    half = h / 2
+    r = np.where(z[i:] < half)[0][0] + i
+    l = i - np.where(z[:i + 1][::-1] < half)[0][0]
+    yr = np.interp(half, [z[r], z[r - 1]], [y[r], y[r - 1]])
+    yl = np.interp(half, [z[l], z[l + 1]], [y[l], y[l + 1]])
+    return h, yr - yl
+
+
+def target(kind, y):
+    """Exact profile, its height and FWHM (unit size)."""
+    if kind == 'cosine':
+        return np.where(abs(y) < 1, (1 + np.cos(np.pi * y)) / 2, 0.0), 1.0, 1.0
+    if kind == 'gaussian':
+        return np.exp(-4 * np.log(2) * y * y), 1.0, 1.0
+    if kind == 'bead':  # semicircle of radius 1 on the base
+        return np.sqrt(np.clip(1 - y * y, 0, None)), 1.0, np.sqrt(3)
+    raise ValueError(kind)
+
+
+def signed_distance(y, z, ys, zs):
+    """Orthogonal distance of each target point to the member's polyline (sign: above/below)."""
+    c = np.c_[y, z]
+    p = np.c_[ys, zs]
+    _, j = cKDTree(c).query(p)
+    best = np.full(len(p), np.inf)
+    sign = np.ones(len(p))
+    for k in (j - 1, j):
+        k = np.clip(k, 0, len(c) - 2)
+        a, b = c[k], c[k + 1]
+        d = b - a
+        ll = (d * d).sum(1)
+        t = np.clip(((p - a) * d).sum(1) / np.where(ll > 0, ll, 1), 0, 1)
+        e = p - (a + t[:, None] * d)
+        dist = np.sqrt((e * e).sum(1))
+        cross = d[:, 0] * (p - a)[:, 1] - d[:, 1] * (p - a)[:, 0]
+        m = dist < best
+        best[m] = dist[m]
+        sign[m] = np.sign(cross[m])
+    return best * np.where(sign == 0, 1, sign)
+
+
+def reading(tab, kind, ys, zs, aspect=1.0):
+    """(h error, FWHM error, rms) of the member of table tab fitted to the points (ys, zs * aspect)."""
+    tab = np.asarray(tab, float)
+    _, height, fwhm = target(kind, np.zeros(1))
+
+    def resid(p):
+        y, z = curve(tab, p[0], p[1], a=6.0 * max(1.0, tab[0]))
+        return signed_distance(y, z + p[2], ys, zs * aspect)
+
+    r = least_squares(resid, np.array([aspect, 1.0, 0.0]), x_scale=0.01, diff_step=1e-6,
+                      xtol=1e-12, ftol=1e-12, gtol=1e-12)
+    hm, wm = measure(tab)
+    rms = np.sqrt(np.mean(r.fun ** 2)) / aspect
+    return r.x[0] * hm / (height * aspect) - 1, r.x[1] * wm / fwhm - 1, rms
+
+
+def dense(kind, ext=1.6, n=801):
+    """The target as a height map scans it: n points uniform in y over +-ext of its FWHM (bead: of
+    its radius)."""
+    ys = np.linspace(-ext, ext, n)
+    return ys, target(kind, ys)[0]
+
+
+def rows(kind, spacing, phase, ext=1.6):
+    """Rows across the target at spacing (in units of the radius / FWHM), shifted by phase * spacing."""
+    ys = (np.arange(-60, 61) + phase) * spacing
+    ys = ys[abs(ys) <= ext]
+    return ys, target(kind, ys)[0]
+
+
+def bead_sets():
+    """The bead end is judged on its worst reading: the dense scan and rows with one ON the foot."""
+    return [dense('bead'), rows('bead', 0.2, 0.0), rows('bead', 0.2, 0.5), rows('bead', 0.13, 0.0)]
+
+
+def table_of(q):
+    """Table from increments (each y at or inside the one before: the controls' y stay in order)."""
+    q = np.abs(q)
+    y4 = q[0]
+    y3 = y4 + q[1]
+    y2 = y3 + q[2]
+    y1 = y2 + q[3]
+    y0 = y1 + q[4]
+    return np.array([y0, y1, y2, y3, y4, q[5]])
+
+
+def increments_of(t):
+    return np.array([t[4], t[3] - t[4], t[2] - t[3], t[1] - t[2], t[0] - t[1], t[5]])
+
+
+def tables_in_source(path=SOURCE):
+    text = open(path).read()
+
+    def grab(name):
+        m = re.search(name + r'\[[^\]]*\]\s*=\s*\{([^}]*)\}', text)
+        return np.array([float(v.strip().rstrip('f')) for v in m.group(1).split(',')])
+
+    default = np.r_[grab('PROFILE_Y_OVER_W'),
+                    float(re.search(r'#define PROFILE_SHOULDER_OVER_H ([0-9.]+)f', text).group(1))]
+    return {'default': default, 'long': grab('PROFILE_LONG'), 'full': grab('PROFILE_FULL'),
+            'full_mid': grab('PROFILE_FULL_MID'), 'long_mid': grab('PROFILE_LONG_MID')}
+
+
+def scratch_start(kind, ymax):
+    """The rms-best table: the table itself fitted by free least squares to the dense target."""
+    x0 = {'cosine': [1.09, 1.03, 0.9, 0.656, 0.196, 0.219], 'gaussian': [1.6, 1.4, 1.25, 0.64, 0.2, 0.12],
+          'bead': [0.58, 0.58, 0.58, 0.54, 0.23, 0.5]}[kind]
+    ys, zs = dense(kind)
+    lo = np.r_[[0.0] * 6, 0.5, -0.2]
+    hi = np.r_[[3.0] * 4, ymax, 1.5, 1.5, 0.2]
+
+    def resid(p):
+        y, z = curve(table_of(p[:6]), p[6], 1.0, a=6.0)
+        return signed_distance(y, z + p[7], ys, zs)
+
+    p0 = np.clip(np.r_[increments_of(np.array(x0)), 1.0, 0.0], lo + 1e-9, hi - 1e-9)
+    r = least_squares(resid, p0, bounds=(lo, hi), x_scale=0.1, diff_step=1e-5, max_nfev=2000)
+    return table_of(r.x[:6])
+
+
+def objective(end, ymax):
+    """Objective of an end table: the readings at the truth first (h and FWHM errors over 5e-5), the
+    rms second, on the dense target (+-1.6 w; the gaussian +-2.0 w, where it is 5e-4 of its crest); the bead end: the worst reading over bead_sets() over 1e-3, plus a tenth of the rms."""
+    kind = {'default': 'cosine', 'long': 'gaussian', 'full': 'bead'}[end]
+    sets = bead_sets() if end == 'full' else [dense(kind, 2.0 if end == 'long' else 1.6)]
+    rms0 = [None]
+
+    def f(q):
+        t = table_of(q)
+        if t[0] > ymax:
+            return 1e9
+        r = [reading(t, kind, ys, zs) for ys, zs in sets]
+        if end == 'full':
+            worst = max(max(abs(eh), abs(ew)) for eh, ew, _ in r)
+            return (worst / 1e-3) ** 2 + 0.1 * (r[0][2] / 1e-3) ** 2
+        eh, ew, rms = r[0]
+        if rms0[0] is None:
+            rms0[0] = rms
+        return (rms / rms0[0]) ** 2 + (eh * eh + ew * ew) / 5e-5 ** 2
+
+    return f
+
+
+def c_table(v):
+    return '{' + ', '.join('%.6ff' % x for x in v) + '}'
+
+
+def report(name, tab, kind, sets):
+    for label, (ys, zs) in sets:
+        eh, ew, rms = reading(tab, kind, ys, zs)
+        print('  %-8s %-9s %-22s h %+.3f %%  w %+.3f %%  rms %.2g' % (name, kind, label, 100 * eh, 100 * ew, rms))
+
+
+def check():
+    t = tables_in_source()
+    report('default', t['default'], 'cosine', [('dense +-1.6 w', dense('cosine')),
+                                              ('dense +-1.5 w', dense('cosine', 1.5))])
+    for aspect in (0.1, 0.3):
+        ys, zs = dense('cosine')
+        eh, ew, _ = reading(t['default'], 'cosine', ys, zs, aspect)
+        print('  default  cosine    h/w %.1f               h %+.3f %%  w %+.3f %%' % (aspect, 100 * eh, 100 * ew))
+    print('  default  FWHM / w - 1 = %+.2e' % (measure(t['default'])[1] - 1))
+    report('long', t['long'], 'gaussian', [('dense +-1.6 w', dense('gaussian')),
+                                          ('dense +-2.0 w', dense('gaussian', 2.0))])
+    labels = ['dense +-1.6 r', 'rows 0.2 r on the foot', 'rows 0.2 r phase 1/2', 'rows 0.13 r on the foot']
+    report('full', t['full'], 'bead', list(zip(labels, bead_sets())))
+    for side in ('full', 'long'):
+        mean = (t['default'] + t[side]) / 2
+        print('  %s_mid - straight line mean: max |diff| %.1e' % (side, np.abs(t[side + '_mid'] - mean).max()))
+
+
+def derive(end, evals, scratch):
+    ymax = 1.66 if end == 'long' else 9.0
+    kind = {'default': 'cosine', 'long': 'gaussian', 'full': 'bead'}[end]
+    start = scratch_start(kind, ymax) if scratch else tables_in_source()[end]
+    f = objective(end, ymax)
+    print('start %s  objective %.4g' % (c_table(start), f(increments_of(start))), flush=True)
+    r = minimize(f, increments_of(start), method='Nelder-Mead',
+                 options=dict(maxfev=evals, xatol=1e-7, fatol=1e-6))
+    t = table_of(r.x)
+    if end == 'default':  # the y scaled so that the FWHM is exactly w
+        t = np.r_[t[:5] / measure(t)[1], t[5]]
+    print('objective %.4g  table %s' % (r.fun, c_table(t)))
+
+
+def mids():
+    t = tables_in_source()
+    for side in ('full', 'long'):
+        print('PROFILE_%s_MID %s' % (side.upper(), c_table((t['default'] + t[side]) / 2)))
+
+
+def main(argv):
+    if len(argv) >= 1 and argv[0] == 'check':
+        check()
+    elif len(argv) >= 2 and argv[0] == 'derive' and argv[1] in ('default', 'long', 'full'):
+        evals = int(argv[argv.index('--evals') + 1]) if '--evals' in argv else 400
+        derive(argv[1], evals, '--scratch' in argv)
+    elif len(argv) >= 1 and argv[0] == 'mids':
+        mids()
+    else:
+        sys.stderr.write(__doc__)
+        return 2
+    return 0
+
+
+if __name__ == '__main__':
+    sys.exit(main(sys.argv[1:]))
