@@ -12,10 +12,11 @@
 // jumps (its crest is h - a y^2 - b |y|^3, a cosine's h - a y^2 + c y^4), and no table of those could
 // take a cosine's crest (the AUTO fit read it h +0.24 %).
 // Each table below has six numbers: the five bump points' y over w (outermost first) and the shoulder's
-// z over h; the crest pair's z then makes the crest exactly h. How they were chosen (offline, once, by a
-// Python/SciPy script kept outside the product: the clamped uniform cubic B-spline of these controls,
-// the target profile sampled at 801 points uniform in y over +-1.6 of its FWHM, as a height map scans
-// it): for a table, the member's scale in h and in w and its base height are fitted by least squares of
+// z over h; the crest pair's z then makes the crest exactly h. How they were chosen (offline, once, by
+// tools/derive_profile_tables.py, no part of the build; its `check` reprints the readings below): the
+// clamped uniform cubic B-spline of these controls, the target profile sampled at 801 points uniform
+// in y over +-1.6 of its FWHM (the gaussian +-2.0, the bead +-1.6 radii), as a height map scans it.
+// For a table, the member's scale in h and in w and its base height are fitted by least squares of
 // the orthogonal distances to the target (what the fit does); a Nelder-Mead on the table then makes the
 // member so fitted READ the target's h and FWHM (ridge_measure), the rms distance second, each y kept
 // at or inside the one before (cy non-decreasing).
