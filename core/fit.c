@@ -137,6 +137,7 @@ core_err fit_begin(fit_state *st, const fit_config *cfg, const bins *scan) {
     st->stage_surface = false;
     st->run = st->stage = 0;
     st->mn.cost_valid = false;
+    st->mn.M = FIT_COST_INFEASIBLE; // no M of an earlier fit reaches this one's progress
     st->scaled = false;
     {
         uint8_t *r = (uint8_t *)&st->result;
@@ -477,7 +478,11 @@ core_err fit_get_progress(const fit_state *st, fit_progress_info *out) {
     float f = st->stages_n ? ((float)st->stage + in_stage) / (float)st->stages_n : 0.0f;
     uint32_t pm = (uint32_t)(f * 1000.0f);
     out->permille = (uint16_t)(pm > 999u ? 999u : pm);
-    out->M = mn->cost_valid && mn->M < FIT_COST_INFEASIBLE ? mn->M : 0.0f;
+    // A stage's set-up invalidates its cost until its first evaluation; a slice that ends right there
+    // reports the M the previous stage ended at (mn->M, written by this fit once it has evaluated),
+    // not 0, which reads as no progress (tests/test_fit.c progress_reported).
+    bool have_m = mn->cost_valid || st->evals > 0u;
+    out->M = have_m && mn->M < FIT_COST_INFEASIBLE ? mn->M : 0.0f;
     return CORE_OK;
 }
 

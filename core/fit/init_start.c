@@ -17,10 +17,15 @@ void fit_init_limits(fit_state *st) {
     float base[FIT_PARAM_COUNT] = {0.2f * sf, 0.1f * sf, 0.1f * fm_minf(sf, hs), 0.1f * sf / ha,
                                    0.1f * sf / hl, 0.1f * sf / hl, 0.1f * hs, 0.1f * w, 0.05f * a,
                                    0.05f * sf, 0.05f * sf, 0.05f * sf, 0.05f * sf, 0.05f * len, 0.125f};
+    // Fullness s stops at tol, not 10 tol: with the 12-point profile's straight paths a unit of s
+    // moves the outer bump controls by up to 0.46 w at s = 0 (PROFILE_FULL minus the default table),
+    // and h, w and s trade along a shallow valley in which the final stage's step falls below 10 tol
+    // with s still 0.02 off: a 20 um x 0.2 mm cosine read h -0.34 % (tests/it_host_results.sh,
+    // precision_small_ridge: s 0.021; at tol s 0.004, h -0.001 %). Corpus verdicts unchanged.
     float tl[FIT_PARAM_COUNT] = {10.0f * tol * sf, tol * sf, tol * fm_minf(sf, hs), tol * sf / ha,
                                  tol * sf / hl, tol * sf / hl, tol * hs, tol * w, 10.0f * tol * a,
                                  3.0f * tol * sf, 3.0f * tol * sf, 3.0f * tol * sf, 3.0f * tol * sf,
-                                 10.0f * tol * len, 10.0f * tol};
+                                 10.0f * tol * len, tol};
     for (uint32_t p = 0; p < FIT_PARAM_COUNT; p++) {
         st->base_step[p] = base[p];
         st->base_tol[p] = tl[p];
