@@ -6,23 +6,23 @@
 // the first of each on a grid along the ridge, the second across it at 61 deg.
 // Tolerances, relative: the issue asks for 0.1 % in h and w. The cosine (default member, s = 0) and the
 // gaussian (long-tailed end, s = -1) meet it (measured: cosine h +0.002 % / +0.022 %, w +0.048 % /
-// +0.038 %; gaussian h -0.052 % / +0.005 %, w -0.014 % / -0.019 %; the cosine on the grid along it at
-// six phases of the grid: h within 0.049 %, w +0.048 .. +0.076 %: the fit's stop, as the tables read
-// these within 0.001 %: tools/derive_profile_tables.py check). Before, with the paper's 11 control
-// points, the cosine read h +0.24 %: its crest sat on a knot (the centre control point), where a cubic
-// B-spline's third derivative jumps, so no table could take a cosine's crest; 12 points put the crest
-// mid-span (core/ridge_profile.c, where the tables' derivation is). The bead (s = 1) does NOT meet it:
-// h -0.11 %, w -0.20 % along (a grid row on its foot), h -0.17 %, w +0.15 % across; asserted at 0.2 %
-// in h and 0.25 % in w so that a regression shows: the table's worst reading is 0.20 % (rows on the
-// foot: w -0.199 %, tools/derive_profile_tables.py check) and the fit's stop adds some hundredths, as
-// the cosine's w shows (+0.04 .. +0.08 % where its table reads 0.000 %). Cause: a cubic B-spline
-// with flat wings cannot take a semicircle's vertical foot; its best member misses the circle by up
-// to 0.5 % of h near the foot and the misfit, seen through a scan's few rows (ten across this bead), moves h and w with the grid's phase.
-// The 11-point bead end met the base 1.5 % of h outside the circle's foot, so a row on the foot (here:
-// 1.5 mm = 5 x 0.3 mm) lay under its wall and pulled w in by 1.6 %; the 12-point end's table is chosen
-// on the worst reading over scans with and without a row on the foot (ridge_profile.c), which brought
-// that case to -0.20 % at the price of the grid across (-0.17 % from +0.02 %). Each figure fails for a
-// family that cannot reach the shape: the cosine-like bump alone reads the gaussian h -1.8 % w +2.4 %.
+// +0.038 %; gaussian h -0.052 % / +0.005 %, w -0.014 % / -0.019 %; the cosine on the grid along it at six
+// phases of the grid: h within 0.049 %, w +0.048 .. +0.076 %: the fit's stop, as the tables read these
+// within 0.001 %: tools/derive_profile_tables.py check). Before, with the paper's 11 control points, the
+// cosine read h +0.24 %: its crest sat on a knot (the centre control point), where a cubic B-spline's
+// third derivative jumps, so no table could take a cosine's crest; 12 points put the crest mid-span
+// (core/ridge_profile.c, where the tables' derivation is). The bead (s = 1) does NOT meet it: h -0.11 %, w
+// -0.20 % along (a grid row on its foot), h -0.17 %, w +0.15 % across; asserted at 0.2 % in h and 0.25 %
+// in w so that a regression shows: the table's worst reading is 0.20 % (rows on the foot: w -0.199 %,
+// tools/derive_profile_tables.py check) and the fit's stop adds some hundredths, as the cosine's w shows
+// (+0.04 .. +0.08 % where its table reads 0.000 %). Cause: a cubic B-spline with flat wings cannot take a
+// semicircle's vertical foot; its best member misses the circle by up to 0.5 % of h near the foot and the
+// misfit, seen through a scan's few rows (ten across this bead), moves h and w with the grid's phase. The
+// 11-point bead end met the base 1.5 % of h outside the circle's foot, so a row on the foot (here: 1.5 mm
+// = 5 x 0.3 mm) lay under its wall and pulled w in by 1.6 %; the 12-point end's table is chosen on the
+// worst reading over scans with and without a row on the foot (ridge_profile.c), which brought that case
+// to -0.20 % at the price of the grid across (-0.17 % from +0.02 %). Each figure fails for a family that
+// cannot reach the shape: the cosine-like bump alone reads the gaussian h -1.8 % w +2.4 %.
 #include "tests/check.h"       // RUN, CHECK
 #include "tests/fit_harness.h" // fh_load, fh_config, fh_run, fh_compare
 
