@@ -111,15 +111,20 @@ static float bins_cell_from_density(const float e[3], uint32_t n, uint32_t *flat
 }
 
 // A few stray points (a missing return written as (0, 0, 0), a reflection 200 mm away) must not set
-// the cells: sized for the box they stretch, the cells of the real surface each hold tens or hundreds
-// of points and every query scans them all. The bulk's extent along an axis leaves out
-// 1 / BINS_TAIL_DIV of the points at each end (counted in a histogram of at most BINS_HIST_MAX bins
-// over the box, in the cursor scratch); the density rule uses it when it is under half the box's
-// (otherwise the box's own extents, as before), and the grid still spans the whole box.
+// the cells: sized for the box they stretch (and grown until that box fits in cells_max), the cells of
+// the real surface each hold tens or hundreds of points and every query scans them all. The bulk along
+// an axis leaves out 1 / BINS_TAIL_DIV of the points at each end (counted in a histogram of at most
+// BINS_HIST_MAX bins over the box, in the cursor scratch). When it spans under half the box along some
+// axis, the density rule takes the bulk's extents, and along each such axis the grid covers the bulk
+// only: the points beyond it go to the outermost cells, which reach out to infinity (bins_gap). Every
+// other axis, and every axis of a set without strays, keeps the box.
 #define BINS_TAIL_DIV 100u
 #define BINS_HIST_MAX 1024u
-static float bins_bulk_extent(const float *v, uint32_t n, float lo, float e, uint32_t *hist, uint32_t hn) {
-    if (!(e > 0.0f) || hn < 4u) return e;
+static void bins_bulk_range(const float *v, uint32_t n, float lo, float e, uint32_t *hist, uint32_t hn,
+                            float *bulk_lo, float *bulk_e) {
+    *bulk_lo = lo;
+    *bulk_e = e;
+    if (!(e > 0.0f) || hn < 4u) return;
     const float scale = (float)hn / e;
     for (uint32_t k = 0u; k < hn; k++) hist[k] = 0u;
     for (uint32_t i = 0u; i < n; i++) hist[bins_axis_index((v[i] - lo) * scale, hn)]++;
@@ -129,22 +134,27 @@ static float bins_bulk_extent(const float *v, uint32_t n, float lo, float e, uin
     uint32_t z = hn - 1u;
     c = hist[z];
     while (c <= tail && z > a) c += hist[--z]; // at most hn steps
-    return (float)(z - a + 1u) * (e / (float)hn);
+    *bulk_lo = lo + (float)a * (e / (float)hn);
+    *bulk_e = (float)(z - a + 1u) * (e / (float)hn);
 }
 
-// The extents the density rule takes into out: the bulk's when it spans under half the box along
-// some axis (a few strays stretch the box), else the box's own e.
-static void bins_rule_extents(const float *x, const float *y, const float *z, uint32_t n, const float lo[3],
-                              const float e[3], uint32_t *hist, uint32_t cells_max, float out[3]) {
+// The extents the density rule takes into rule (the bulk's when it spans under half the box along
+// some axis, else the box's own e), and the grid's box into glo, ge: the bulk's along the axes the
+// strays stretch, the box (lo, e) along the others.
+static void bins_grid_box(const float *x, const float *y, const float *z, uint32_t n, const float lo[3],
+                          const float e[3], uint32_t *hist, uint32_t cells_max, float rule[3], float glo[3],
+                          float ge[3]) {
     const float *const v[3] = {x, y, z};
     const uint32_t hn = cells_max < BINS_HIST_MAX ? cells_max : BINS_HIST_MAX;
     bool strays = false;
     for (uint32_t k = 0u; k < 3u; k++) {
-        out[k] = bins_bulk_extent(v[k], n, lo[k], e[k], hist, hn);
-        strays |= out[k] < 0.5f * e[k];
+        bins_bulk_range(v[k], n, lo[k], e[k], hist, hn, &glo[k], &rule[k]);
+        ge[k] = rule[k];
+        if (!(rule[k] < 0.5f * e[k])) glo[k] = lo[k], ge[k] = e[k];
+        else strays = true;
     }
     if (!strays)
-        for (uint32_t k = 0u; k < 3u; k++) out[k] = e[k];
+        for (uint32_t k = 0u; k < 3u; k++) rule[k] = e[k];
 }
 
 core_err bins_build(bins *b, float *x, float *y, float *z, uint32_t n,
@@ -172,7 +182,12 @@ core_err bins_build(bins *b, float *x, float *y, float *z, uint32_t n,
     float emax = fm_maxf(e[0], fm_maxf(e[1], e[2]));
     uint32_t flat = 3u;
     float rule[3];
-    if (cell_size == 0.0f) bins_rule_extents(x, y, z, n, lo, e, cursor, cells_max, rule);
+    // From here on lo and e are the grid's box: the bulk's along axes that strays stretch.
+    if (cell_size == 0.0f) {
+        float glo[3], ge[3];
+        bins_grid_box(x, y, z, n, lo, e, cursor, cells_max, rule, glo, ge);
+        for (uint32_t k = 0u; k < 3u; k++) lo[k] = glo[k], e[k] = ge[k];
+    }
     float cell = cell_size > 0.0f ? cell_size : bins_cell_from_density(rule, n, &flat);
     // A cell far below the coordinates' resolution would make indices meaningless.
     cell = fm_maxf(cell, fm_maxf(emax, mag) * 1.0e-6f);
@@ -242,9 +257,11 @@ core_err bins_build(bins *b, float *x, float *y, float *z, uint32_t n,
     return CORE_OK;
 }
 
-// Distance from coordinate q to the slab [a, a + w] widened by s on both sides (0 inside).
-static inline float bins_gap(float q, float a, float w, float s) {
-    float below = (a - s) - q, above = q - (a + w + s);
+// Distance from coordinate q to cell i of n along an axis, the slab [a, a + w] widened by s on both
+// sides (0 inside). The first and last cells reach out to infinity: they hold the points beyond the
+// grid's box (strays; bins_grid_box).
+static inline float bins_gap(float q, float a, float w, float s, uint32_t i, uint32_t n) {
+    float below = i > 0u ? (a - s) - q : 0.0f, above = i + 1u < n ? q - (a + w + s) : 0.0f;
     return below > 0.0f ? below : (above > 0.0f ? above : 0.0f);
 }
 
@@ -343,8 +360,10 @@ static inline void bins_scan_cell(const bins *b, bins_q *s, uint32_t c) {
 }
 
 // Once some point is known, every closer point lies in the ball of radius sqrt(best2) and so in the
-// cells its bounding box meets: visit those (rows of contiguous cells), skipping the cell `done`.
-static void bins_sweep_ball(const bins *b, bins_q *s, uint32_t done) {
+// cells its bounding box meets: visit those (rows of contiguous cells), skipping the cells already
+// scanned: columns [sx0, sx1] of rows [sy0, sy1] in layer sz (the own cell, or a flat grid's 2 x 2 block).
+static void bins_sweep_ball(const bins *b, bins_q *s, uint32_t sx0, uint32_t sx1, uint32_t sy0, uint32_t sy1,
+                            uint32_t sz) {
     const float rad = fm_sqrtf(s->best2) + s->qs;
     const float rx = rad * b->inv_cell[0], ry = rad * b->inv_cell[1], rz = rad * b->inv_cell[2];
     const uint32_t x0 = bins_axis_index(s->gx - rx, b->nx), x1 = bins_axis_index(s->gx + rx, b->nx);
@@ -352,18 +371,19 @@ static void bins_sweep_ball(const bins *b, bins_q *s, uint32_t done) {
     const uint32_t z0 = bins_axis_index(s->gz - rz, b->nz), z1 = bins_axis_index(s->gz + rz, b->nz);
     const uint32_t *cs = b->cell_start;
     for (uint32_t iz = z0; iz <= z1; iz++) {
-        const float gzb = bins_gap(s->qz, b->lo[2] + (float)iz * b->cell[2], b->cell[2], s->qs);
+        const float gzb = bins_gap(s->qz, b->lo[2] + (float)iz * b->cell[2], b->cell[2], s->qs, iz, b->nz);
         const float dz2 = gzb * gzb;
         if (dz2 >= s->best2) continue;
         for (uint32_t iy = y0; iy <= y1; iy++) {
-            const float gyb = bins_gap(s->qy, b->lo[1] + (float)iy * b->cell[1], b->cell[1], s->qs);
+            const float gyb = bins_gap(s->qy, b->lo[1] + (float)iy * b->cell[1], b->cell[1], s->qs, iy, b->ny);
             if (dz2 + gyb * gyb >= s->best2) continue;
             const uint32_t row = (iz * b->ny + iy) * b->nx;
             uint32_t a = row + x0, e = row + x1;
-            if (done >= a && done <= e) { // split the run around the cell already scanned
-                if (done > a) bins_scan(b, cs[a], cs[done], s->qx, s->qy, s->qz, &s->best2, &s->bi);
-                a = done + 1u;
-                if (a > e) continue;
+            if (iz == sz && iy >= sy0 && iy <= sy1 && sx0 <= x1 && sx1 >= x0) {
+                // split the run around the cells already scanned
+                if (sx0 > x0) bins_scan(b, cs[a], cs[row + sx0], s->qx, s->qy, s->qz, &s->best2, &s->bi);
+                if (sx1 >= x1) continue;
+                a = row + sx1 + 1u;
             }
             bins_scan(b, cs[a], cs[e + 1u], s->qx, s->qy, s->qz, &s->best2, &s->bi);
         }
@@ -412,7 +432,7 @@ static void bins_shells(const bins *b, bins_q *s, int32_t r_first) {
         const bool x_ends = (cx - r >= x0) || (cx + r <= x1);
         for (int32_t kz = 0; kz <= z1 - z0; kz++) {
             const int32_t iz = bins_order(cz, z0, z1, kz);
-            const float gzb = bins_gap(qz, lz + (float)iz * cwz, cwz, qs);
+            const float gzb = bins_gap(qz, lz + (float)iz * cwz, cwz, qs, (uint32_t)iz, b->nz);
             const float dz2 = gzb * gzb;
             if (dz2 >= best2) continue;
             const bool zface = iz == cz - r || iz == cz + r;
@@ -425,7 +445,7 @@ static void bins_shells(const bins *b, bins_q *s, int32_t r_first) {
                     iy = ky == 0 ? cy - r : cy + r;
                     if (iy < y0 || iy > y1) continue;
                 }
-                const float gyb = bins_gap(qy, ly + (float)iy * cwy, cwy, qs);
+                const float gyb = bins_gap(qy, ly + (float)iy * cwy, cwy, qs, (uint32_t)iy, b->ny);
                 const float dyz2 = dz2 + gyb * gyb;
                 if (dyz2 >= best2) continue;
                 const uint32_t row = ((uint32_t)iz * (uint32_t)ny + (uint32_t)iy) * (uint32_t)nx;
@@ -435,14 +455,14 @@ static void bins_shells(const bins *b, bins_q *s, int32_t r_first) {
                     continue;
                 }
                 if (cx - r >= x0) {
-                    const float gxb = bins_gap(qx, lx + (float)(cx - r) * cwx, cwx, qs);
+                    const float gxb = bins_gap(qx, lx + (float)(cx - r) * cwx, cwx, qs, (uint32_t)(cx - r), b->nx);
                     if (dyz2 + gxb * gxb < best2) {
                         const uint32_t c = row + (uint32_t)(cx - r);
                         bins_scan(b, cs[c], cs[c + 1u], qx, qy, qz, &best2, &bi);
                     }
                 }
                 if (cx + r <= x1) {
-                    const float gxb = bins_gap(qx, lx + (float)(cx + r) * cwx, cwx, qs);
+                    const float gxb = bins_gap(qx, lx + (float)(cx + r) * cwx, cwx, qs, (uint32_t)(cx + r), b->nx);
                     if (dyz2 + gxb * gxb < best2) {
                         const uint32_t c = row + (uint32_t)(cx + r);
                         bins_scan(b, cs[c], cs[c + 1u], qx, qy, qz, &best2, &bi);
@@ -471,18 +491,25 @@ static void bins_shells(const bins *b, bins_q *s, int32_t r_first) {
 // |v| in two instructions (max(v, -v)); NaN never reaches it.
 static inline float bins_abs(float v) { return fm_maxf(v, -v); }
 
-// The general search, from the best point so far in s (if any): the query's own cell, then (its best
+// The general search, from the best point so far in s (if any): the query's own cell (unless the
+// flat grid's block path has scanned its 2 x 2 columns from (fx, fy) already: fx >= 0), then (its best
 // point not safe) the cells meeting the ball of the best distance, or Chebyshev shells when nothing
 // is known yet.
-BINS_OUT_OF_LINE static void bins_search(const bins *b, bins_q *s) {
+BINS_OUT_OF_LINE static void bins_search(const bins *b, bins_q *s, int32_t fx, int32_t fy) {
     s->cx = (int32_t)bins_axis_index(s->gx, b->nx);
     s->cy = (int32_t)bins_axis_index(s->gy, b->ny);
     s->cz = (int32_t)bins_axis_index(s->gz, b->nz);
-    // The query's own cell first: usually it holds the nearest point or one close to it.
-    const uint32_t own = ((uint32_t)s->cz * b->ny + (uint32_t)s->cy) * b->nx + (uint32_t)s->cx;
-    bins_scan_cell(b, s, own);
+    uint32_t sx0 = (uint32_t)s->cx, sx1 = sx0, sy0 = (uint32_t)s->cy, sy1 = sy0;
+    if (fx >= 0) {
+        sx0 = (uint32_t)fx, sx1 = sx0 + 1u, sy0 = (uint32_t)fy, sy1 = sy0 + 1u; // holds the own cell
+    } else {
+        // The query's own cell first: usually it holds the nearest point or one close to it.
+        const uint32_t own = ((uint32_t)s->cz * b->ny + (uint32_t)s->cy) * b->nx + (uint32_t)s->cx;
+        bins_scan_cell(b, s, own);
+    }
     if (s->best2 < BINS_INF) {
-        if (!(b->safe && s->bi != BINS_NO_HINT && s->best2 <= bins_safe_r2(b, s->bi))) bins_sweep_ball(b, s, own);
+        if (!(b->safe && s->bi != BINS_NO_HINT && s->best2 <= bins_safe_r2(b, s->bi)))
+            bins_sweep_ball(b, s, sx0, sx1, sy0, sy1, (uint32_t)s->cz);
     } else {
         bins_shells(b, s, 1);
     }
@@ -509,6 +536,7 @@ static BINS_INLINE float bins_query(const bins *b, float qx, float qy, float qz,
     // Rounding slack for this query: the grid's own plus a share of the query's magnitude.
     const float qs = b->slack + (bins_abs(qx) + bins_abs(qy) + bins_abs(qz)) * BINS_SLACK_REL;
     bool done = false;
+    int32_t block_x = -1, block_y = -1; // the 2 x 2 block scanned, if any (bins_search skips it)
     if (b->block) {
         // A flat grid: the 2 x 2 columns nearest q (its own and the neighbours across its nearer
         // faces), two runs of contiguous points scanned as fixed windows. Done when the ball of the
@@ -517,6 +545,7 @@ static BINS_INLINE float bins_query(const bins *b, float qx, float qy, float qz,
         const float tx = fm_minf(fm_maxf(gx - 0.5f, 0.0f), (float)(nx - 2));
         const float ty = fm_minf(fm_maxf(gy - 0.5f, 0.0f), (float)(ny - 2));
         const int32_t fx = (int32_t)tx, fy = (int32_t)ty;
+        block_x = fx, block_y = fy;
         const uint32_t c0 = (uint32_t)fy * b->nx + (uint32_t)fx, c1 = c0 + b->nx, last = b->n - BINS_WINDOW;
         const uint32_t *cs = b->cell_start;
         const uint32_t a0 = cs[c0], e0 = cs[c0 + 2u], a1 = cs[c1], e1 = cs[c1 + 2u];
@@ -543,7 +572,7 @@ static BINS_INLINE float bins_query(const bins *b, float qx, float qy, float qz,
         s.qs = qs;
         s.best2 = best2;
         s.bi = bi;
-        bins_search(b, &s);
+        bins_search(b, &s, block_x, block_y);
         best2 = s.best2;
         bi = s.bi;
     }

@@ -5,7 +5,7 @@
 // or already validated and applied by the write callback) and letting modbus_reply frame it.
 #include <errno.h>            // errno
 #include <string.h>           // memset
-#include <sys/socket.h>       // accept
+#include <sys/socket.h>       // accept, setsockopt, SO_TIMESTAMPNS
 #include <unistd.h>           // close
 #include <modbus.h>           // modbus_receive, modbus_reply, modbus_reply_exception
 #include "hal/log.h"             // log_debug
@@ -176,6 +176,8 @@ static void tcp_accept(modbus_srv *s, uint64_t now_us) {
     for (unsigned i = 0; i < MODBUS_SRV_CLIENTS_MAX; i++) {
         if (s->client_fd[i] >= 0)
             continue;
+        int one = 1; // receive timestamps for stats.latency; without them answers go untimed
+        (void)setsockopt(fd, SOL_SOCKET, SO_TIMESTAMPNS, &one, sizeof one);
         s->client_fd[i] = fd;
         s->client_seen_us[i] = now_us;
         s->partial_since_us[i] = 0;
@@ -235,6 +237,14 @@ int modbus_srv_poll(modbus_srv *s, uint32_t timeout_us, uint64_t now_us) {
     if (rc == 0)
         FD_ZERO(&set);
     return modbus_srv_service(s, &set, now_us);
+}
+
+bool modbus_srv_readable(const modbus_srv *s) {
+    fd_set set;
+    FD_ZERO(&set);
+    int max_fd = modbus_srv_fds(s, &set, -1);
+    struct timeval now = {0, 0}; // a look, never a wait
+    return max_fd >= 0 && select(max_fd + 1, &set, NULL, NULL, &now) > 0;
 }
 
 bool modbus_srv_waiting(const modbus_srv *s) {
