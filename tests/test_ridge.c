@@ -292,7 +292,7 @@ static void cross_curvature(void) {
         s.k = ks[c];
         CHECK(ridge_sample(&s, 1300, &T1) == CORE_OK);
         CHECK(T1.m == T2.m && T1.rows == T2.rows);
-        float cy[11], cz[11];
+        float cy[RIDGE_PROFILE_CPS], cz[RIDGE_PROFILE_CPS];
         ridge_profile_controls(hs[c], 2.7f, 10.0f, cy, cz);
         double worst = 0, worst_xy = 0, sum = 0;
         for (unsigned i = 0; i < T1.m; i++) {
