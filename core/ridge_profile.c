@@ -62,22 +62,6 @@ static float profile_morph(float s, uint32_t k) {
     return u * u * base + 2.0f * t * u * mid[k] + t * t * end[k];
 }
 
-// The FWHM over w of the member profile_morph makes at s, 1 + t u (c0 + c1 t + c2 t^2) with t = |s|,
-// u = 1 - t: the tables at the path's ends and start read FWHM w, the members between them do not (up to
-// +2.1 % at s = 0.5 on the bead's side). The bump's y are divided by it, so every member's FWHM is w
-// (within 2e-5) and s changes the shape alone, never the size: otherwise h, w and s trade along a
-// shallow valley of the least squares (a wrong s made good by w), in which the final stage stopped with
-// s 0.02 off and a 20 um x 0.2 mm cosine read h -0.34 % (tests/it_host_results.sh). Fitted offline
-// (tools/derive_profile_tables.py fwhm, 41 members per side, least squares).
-static const float PROFILE_FWHM_FULL[3] = {0.06701993f, 0.03445937f, 0.00329222f};
-static const float PROFILE_FWHM_LONG[3] = {0.02930723f, -0.01613487f, 0.00415327f};
-
-static float profile_morph_fwhm(float s) {
-    const float *c = s < 0.0f ? PROFILE_FWHM_LONG : PROFILE_FWHM_FULL;
-    const float t = fm_minf(fm_absf(s), 1.0f), u = 1.0f - t;
-    return 1.0f + t * u * (c[0] + t * (c[1] + t * c[2]));
-}
-
 void ridge_profile_controls(float h, float w, float a, float cy[RIDGE_PROFILE_CPS],
                             float cz[RIDGE_PROFILE_CPS]) {
     ridge_profile_controls_full(h, w, a, 0.0f, cy, cz);
@@ -90,10 +74,9 @@ void ridge_profile_controls_full(float h, float w, float a, float s, float cy[RI
     cy[last] = 0.5f * a;
     cz[0] = 0.0f;
     cz[last] = 0.0f;
-    const float inv_fwhm = s == 0.0f ? 1.0f : 1.0f / profile_morph_fwhm(s);
     for (uint32_t i = 0u; i < PROFILE_BUMP_N; i++) {
         // s == 0 takes the cosine-like table as it is (bit-identical to the shape before the morph).
-        float yw = s == 0.0f ? PROFILE_Y_OVER_W[i] : profile_morph(s, i) * inv_fwhm;
+        float yw = s == 0.0f ? PROFILE_Y_OVER_W[i] : profile_morph(s, i);
         cy[1u + i] = -w * yw;
         cy[last - 1u - i] = w * yw;
         cz[1u + i] = 0.0f;
@@ -111,7 +94,7 @@ void ridge_profile_controls_full(float h, float w, float a, float s, float cy[RI
 
 float ridge_a_over_w_min(float s) {
     if (!(s < 0.0f)) return RIDGE_A_OVER_W_MIN;
-    return RIDGE_A_OVER_W_MIN * fm_maxf(1.0f, profile_morph(s, 0u) / profile_morph_fwhm(s) / PROFILE_Y_OVER_W[0]);
+    return RIDGE_A_OVER_W_MIN * fm_maxf(1.0f, profile_morph(s, 0u) / PROFILE_Y_OVER_W[0]);
 }
 
 _Static_assert(RIDGE_PROFILE_CPS == 12u, "the profile layout above is written for 12 control points");
