@@ -590,12 +590,13 @@ static core_err normal_eq_pass(fit_state *st, const float v[FIT_PARAMS_MAX], uin
     bool need_h = false, need_w = false, need_s = false;
     for (uint32_t k = 0; k < np; k++) need_h |= idx[k] == FIT_H, need_w |= idx[k] == FIT_W, need_s |= idx[k] == FIT_S;
     float dh = FIT_LM_DHW * fm_maxf(ha, v[FIT_W]), dw = FIT_LM_DHW * v[FIT_W];
-    float ds = v[FIT_S] + FIT_LM_DS <= RIDGE_S_MAX ? FIT_LM_DS : -FIT_LM_DS;
+    float s_hi = fm_minf(v[FIT_S] + FIT_LM_DS, RIDGE_S_MAX), s_lo = fm_maxf(v[FIT_S] - FIT_LM_DS, RIDGE_S_MIN);
+    float ds = s_hi - s_lo;
     if (need_h) profile_build(st, &st->ps_dh, v[FIT_H] + dh, v[FIT_W], v[FIT_S], false);
     if (need_w) profile_build(st, &st->ps_dw, v[FIT_H], v[FIT_W] + dw, v[FIT_S], false);
     if (need_s) {
-        profile_build(st, &st->ps_ds, v[FIT_H], v[FIT_W], v[FIT_S] + ds, true);
-        profile_build(st, &st->ps_s0, v[FIT_H], v[FIT_W], v[FIT_S], true);
+        profile_build(st, &st->ps_ds, v[FIT_H], v[FIT_W], s_hi, true);
+        profile_build(st, &st->ps_s0, v[FIT_H], v[FIT_W], s_lo, true);
     }
     // d(local point)/d(parameter): translations -row k of D; rotations G l with G = (dD/da)^T D.
     float D[9], G[3][9];
