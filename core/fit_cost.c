@@ -569,7 +569,9 @@ static void bend_gauge_rows(const float v[FIT_PARAMS_MAX], uint32_t np, const ui
 // Relative steps of the forward differences in h and w (the profile model is rebuilt at h + dh, w + dw),
 // and the central-difference step of the rotation angles (radians).
 #define FIT_LM_DHW 1e-3f
-// Fullness step of its forward difference (the direct samplers at s and s + ds).
+// Fullness step of its central difference (the direct samplers at s - ds and s + ds, clamped to the
+// range): a forward difference's error (the profile bends with s) made LM refuse its steps near the
+// optimum and leave the last stage to the pattern search, which crept along the h/w/s valley.
 #define FIT_LM_DS 0.01f
 #define FIT_LM_DANGLE 1e-3f
 

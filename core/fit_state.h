@@ -180,8 +180,9 @@ typedef struct fit_state {
     // derivatives (fit_footprint_normal_eq).
     uint32_t unit_n;
     float unit_y[RIDGE_PROFILE_SAMPLES_MAX], unit_z[RIDGE_PROFILE_SAMPLES_MAX];
-    // ps_ds at s + ds (or s - ds near 1) and ps_s0 at s itself by the direct sampler, for the fullness
-    // derivative (at s == 0 the unit bump and the direct sampler differ by their discretisation).
+    // ps_ds at s + ds and ps_s0 at s - ds (each clamped to the fullness range) by the direct sampler,
+    // for the fullness derivative's central difference (at s == 0 the unit bump and the direct sampler
+    // differ by their discretisation).
     fit_profile ps, ps_dh, ps_dw, ps_ds, ps_s0;
     float ls_cap;                // cap of the least-squares residuals (outliers): from noise and spacing
 
