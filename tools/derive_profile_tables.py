@@ -92,10 +92,24 @@ def signed_distance(y, z, ys, zs):
     return best * np.where(sign == 0, 1, sign)
 
 
+# The fit's least squares leaves out the foot band (core/fit_cost.c foot_band: FIT_FOOT_LO, FIT_FOOT_HI of
+# h above the base, within FIT_ZONE_BASE w of the axis, core/fit_internal.h), where profile families
+# differ most; a table is judged on the points the fit sees (with them all the cosine table read w
+# +0.045 % in the fit, as the fit's own stop showed it: +0.04 .. +0.08 %).
+FOOT_LO, FOOT_HI, ZONE_BASE = 0.04, 0.25, 1.1
+
+
+def foot_cut(ys, zs, height, fwhm):
+    keep = ~((zs > FOOT_LO * height) & (zs < FOOT_HI * height) & (abs(ys) < ZONE_BASE * fwhm))
+    return ys[keep], zs[keep]
+
+
 def reading(tab, kind, ys, zs, aspect=1.0):
-    """(h error, FWHM error, rms) of the member of table tab fitted to the points (ys, zs * aspect)."""
+    """(h error, FWHM error, rms) of the member of table tab fitted to the points (ys, zs * aspect)
+    the fit's least squares uses (the foot band left out)."""
     tab = np.asarray(tab, float)
     _, height, fwhm = target(kind, np.zeros(1))
+    ys, zs = foot_cut(np.asarray(ys), np.asarray(zs), height, fwhm)
 
     def resid(p):
         y, z = curve(tab, p[0], p[1], a=6.0 * max(1.0, tab[0]))
