@@ -17,8 +17,8 @@
 #include "config.h" // TEMPLATE_POINTS_MAX, RIDGE_PROFILE_SAMPLES_MAX, CORE_LENGTH_MAX
 #include "err.h"    // core_err
 
-// The default profile's bump (s >= 0) reaches z = 0 (with zero slope and curvature) at |y| = 1.009 w,
-// and its outermost bump control point sits at 1.034 w; a must leave flat base on both sides of that,
+// The default profile's bump (s >= 0) reaches z = 0 (with zero slope and curvature) at |y| = 1.011 w,
+// and its outermost bump control point sits at 1.037 w; a must leave flat base on both sides of that,
 // so a >= RIDGE_A_OVER_W_MIN * w (flat wings at least 0.21 w wide), else CORE_ERR_ARG. The long-tailed
 // end (s < 0) reaches further out: there the least a is ridge_a_over_w_min(s) * w.
 #define RIDGE_A_OVER_W_MIN 2.5f
@@ -129,7 +129,7 @@ core_err ridge_measure_controls(const float cy[RIDGE_PROFILE_CPS], const float c
 // at 0,0,0,0,1,..,8,9,9,9,9): y = -a/2, then +-w times fixed multiples (calibrated once so the FWHM
 // is w); z = 0 except the shoulders (points 4 and 7) and the crest pair (5 and 6), whose values make
 // the crest, in the middle of the central span, exactly h ((z4 + 23 z5 + 23 z6 + z7) / 48). The curve
-// is C2, symmetric, and is exactly z = 0 for |y| >= 1.009 w. No checks: ridge_sample validates.
+// is C2, symmetric, and is exactly z = 0 for |y| >= 1.011 w. No checks: ridge_sample validates.
 void ridge_profile_controls(float h, float w, float a, float cy[RIDGE_PROFILE_CPS],
                             float cz[RIDGE_PROFILE_CPS]);
 // The same with fullness s (ridge_shape.s, in [RIDGE_S_MIN, RIDGE_S_MAX]; 0 is exactly
@@ -137,7 +137,7 @@ void ridge_profile_controls(float h, float w, float a, float cy[RIDGE_PROFILE_CP
 // semicircle-like set and the shoulder rises; for s < 0 they move out towards a gaussian-like
 // long-tailed set and the shoulder falls (each along a quadratic Bezier path in the table). The outer
 // three stay at z = 0 (the curve is exactly flat beyond the bump, whatever a >= ridge_a_over_w_min(s) w:
-// for s >= 0 from |y| = 1.009 w) and the crest pair still makes the crest exactly h.
+// for s >= 0 from |y| = 1.011 w) and the crest pair still makes the crest exactly h.
 void ridge_profile_controls_full(float h, float w, float a, float s, float cy[RIDGE_PROFILE_CPS],
                                  float cz[RIDGE_PROFILE_CPS]);
 

@@ -17,42 +17,44 @@
 // clamped uniform cubic B-spline of these controls, the target profile sampled at 801 points uniform
 // in y over +-1.6 of its FWHM (the gaussian +-2.0, the bead +-1.6 radii), as a height map scans it.
 // For a table, the member's scale in h and in w and its base height are fitted by least squares of
-// the orthogonal distances to the target, over the points the fit's least squares uses (the foot band
-// from 0.04 h to 0.25 h above the base left out, core/fit_cost.c foot_band); a Nelder-Mead on the table then makes the
+// the orthogonal distances to the target (what the fit does); a Nelder-Mead on the table then makes the
 // member so fitted READ the target's h and FWHM (ridge_measure), the rms distance second, each y kept
 // at or inside the one before (cy non-decreasing).
 // - PROFILE_Y_OVER_W / PROFILE_SHOULDER_OVER_H (s = 0), the raised cosine h (1 + cos(pi y / w)) / 2:
-//   reads h and w within 2e-5, rms 2.4e-4 h; then the y are scaled so that the FWHM is exactly w
-//   (measured here: |FWHM / w - 1| < 1e-6 in float). The curve is exactly z = 0 beyond |y| = 1.0085 w
-//   (ridge.h). Derived with every point, the table read w +0.045 % through the foot band's gap, and
-//   the fit read the cosine w +0.04 .. +0.11 % (tests/test_profile_bias.c); now -0.01 .. +0.06 %.
+//   reads h and w within 1e-5 on every point, rms 2.2e-4 h (the rms-best table reads w +0.09 %); then
+//   the y are scaled so that the FWHM is exactly w (measured here: |FWHM / w - 1| < 1e-6 in float).
+//   The curve is exactly z = 0 beyond |y| = 1.0108 w (ridge.h). On the points the fit's least squares
+//   keeps (the foot band 0.04-0.25 h left out, core/fit_cost.c) it reads w +0.045 %, which the fit
+//   shows (cosine w +0.04 .. +0.11 %, tests/test_profile_bias.c); the tool now judges tables so, and the
+//   table it derives so (-0.01 .. +0.06 % in the fit) let the AUTO fit lean on a 1 mm step and report
+//   it (corpus neg_step/0), so it is not taken.
 // - PROFILE_LONG (s = -1), the gaussian of FWHM w: the outermost point kept within 1.66 w (the wings'
 //   least width grows with it: ridge_a_over_w_min; the gaussian is 5e-4 of its crest there); reads h
-//   -0.016 %, w +0.024 % with the foot band left out (derived on every point: within 1e-5), rms 5.1e-4 h.
+//   and w within 1e-5, rms 5.5e-4 h.
 // - PROFILE_FULL (s = 1), the semicircle of radius h on the base (FWHM sqrt(3) h): the objective is
 //   the worst reading over four scans of it, the dense one and rows at 0.2 h and 0.13 h spacing with a
 //   row ON the foot (phase 0; 0.2 h also at phase 1/2), because a row on the foot lies under the
 //   member's wall wherever the member meets the base away from the circle's foot, and pulls w in (the
 //   11-point bead end met the base 1.5 % of h outside it: w -1.6 % on a 0.3 mm grid along a bead of
 //   radius 1.5 mm). The three base points nearly coincide: an (almost) sharp corner at the foot, which
-//   a bead has. Worst reading over the four 0.20 % (dense: h -0.20 %, w +0.20 %, with the foot band
-//   left out h -0.19 %, w +0.13 %; rows on the foot w -0.20 %), rms 1.0e-3 h; rows at other phases read up to 0.32 %: the 12-point family cannot take a
+//   a bead has. Worst reading over the four 0.20 % (dense: h -0.20 %, w +0.20 %; rows on the foot
+//   w -0.20 %), rms 1.0e-3 h; rows at other phases read up to 0.32 %: the 12-point family cannot take a
 //   semicircle's vertical foot (the table that reads the dense scan exactly reads w -0.9 % with a row
 //   on the foot), so the bead stays outside the 0.1 % (tests/test_profile_bias.c).
 // - The middle controls are the straight lines' means (the paths are straight from the default to each
 //   end): a table between two tables that keep their y in order keeps them in order too.
 #define PROFILE_BUMP_N 5u
-static const float PROFILE_Y_OVER_W[PROFILE_BUMP_N] = {1.033507f, 1.033192f, 0.884417f, 0.626428f, 0.192375f};
-#define PROFILE_SHOULDER_OVER_H 0.266801f
+static const float PROFILE_Y_OVER_W[PROFILE_BUMP_N] = {1.036724f, 1.03642f, 0.88232f, 0.629119f, 0.192599f};
+#define PROFILE_SHOULDER_OVER_H 0.262647f
 
 // The ends of the fullness morph and the middle controls of the paths to them (each table as above).
 // Between the default (s = 0) and an end the table follows a quadratic Bezier path through the side's
 // *_MID control.
 #define PROFILE_TABLE_N (PROFILE_BUMP_N + 1u)
 static const float PROFILE_FULL[PROFILE_TABLE_N] = {0.579186f, 0.578943f, 0.578887f, 0.541619f, 0.234763f, 0.509643f};
-static const float PROFILE_FULL_MID[PROFILE_TABLE_N] = {0.806346f, 0.806068f, 0.731652f, 0.584024f, 0.213569f, 0.388222f};
+static const float PROFILE_FULL_MID[PROFILE_TABLE_N] = {0.807955f, 0.807682f, 0.730603f, 0.585369f, 0.213681f, 0.386145f};
 static const float PROFILE_LONG[PROFILE_TABLE_N] = {1.653180f, 1.551974f, 1.369719f, 0.729064f, 0.190645f, 0.057967f};
-static const float PROFILE_LONG_MID[PROFILE_TABLE_N] = {1.343344f, 1.292583f, 1.127068f, 0.677746f, 0.191510f, 0.162384f};
+static const float PROFILE_LONG_MID[PROFILE_TABLE_N] = {1.344952f, 1.294197f, 1.126019f, 0.679091f, 0.191622f, 0.160307f};
 
 // Entry k of the morphed table at fullness s (s != 0): the quadratic Bezier from the default table
 // through the side's middle control to its end.

@@ -195,10 +195,10 @@ static void profile_flat_outside_bump_and_symmetric(void) {
         CHECK_NEAR(y, -y2, 1e-5);
         CHECK_NEAR(z, z2, 1e-5);
         CHECK(z >= -1e-7 && z <= h + 1e-5);
-        if (fabs(y) >= 1.009 * w) CHECK_NEAR(z, 0.0, 1e-7);
+        if (fabs(y) >= 1.011 * w) CHECK_NEAR(z, 0.0, 1e-7);
     }
     // Zero slope where it meets the base: z rises like the cube of the distance from the toe.
-    double toe = 1.0084749167 * w;
+    double toe = 1.0108126667 * w;
     CHECK(ref_z_at(cy, cz, toe - 0.01) < 1e-5 * h);
     CHECK(ref_z_at(cy, cz, toe - 0.3) > 1e-3 * h);
     CHECK(ref_z_at(cy, cz, -a / 2 + 0.01) == 0.0);
@@ -552,7 +552,7 @@ static void dilated_template_matches_brute_envelope(void) {
             worst_lower = fmax(worst_lower, (ref_z_at(cy, cz, y) + r) - T1.prof_z[j]);
             CHECK(T2.prof_y[j] == T1.prof_y[j]);
             CHECK_NEAR(T2.prof_z[j], T1.prof_z[j] - r, 1e-6 * (1 + r));
-            if (fabs(y) > 1.009 * cs[c].w + r) CHECK_NEAR(T1.prof_z[j], r, 1e-6); // flat base
+            if (fabs(y) > 1.011 * cs[c].w + r) CHECK_NEAR(T1.prof_z[j], r, 1e-6); // flat base
         }
         printf("  h=%.1f w=%.1f r=%.1f: worst |envelope - brute force| = %.2e mm, profile+r above it by %.2e\n",
                cs[c].h, cs[c].w, r, worst, worst_lower);
