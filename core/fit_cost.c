@@ -571,8 +571,9 @@ static void bend_gauge_rows(const float v[FIT_PARAMS_MAX], uint32_t np, const ui
 #define FIT_LM_DHW 1e-3f
 // Fullness step of its central difference (the direct samplers at s - ds and s + ds, clamped to the
 // range): a forward difference's error (the profile bends with s) made LM refuse its steps near the
-// optimum and leave the last stage to the pattern search, which crept along the h/w/s valley.
-#define FIT_LM_DS 0.01f
+// optimum and leave the last stage to the pattern search, which crept along the h/w/s valley. At 0.01
+// the cosine of tests/test_profile_bias.c read w up to +0.105 % over the grid's phases (0.005: +0.085 %).
+#define FIT_LM_DS 0.005f
 #define FIT_LM_DANGLE 1e-3f
 
 // fit_footprint_normal_eq's pass; with u (2 x np, row-major), also each point's squared residual d^2
