@@ -17,6 +17,8 @@
 // template sliding along its own axis) keeps winning such gains, doubling its step each time, and the
 // stage never converges: hundreds of evaluations for a change in the seventh digit.
 #define FIT_GAIN_REL_MIN 1e-5f
+// The fullness's tolerance in the coarse stages (tol_scale > 1) over the other parameters' factor.
+#define FIT_S_COARSE_TOL 10.0f
 
 static uint32_t next_free(uint32_t mask, uint32_t k) {
     for (uint32_t i = 1; i <= FIT_PARAM_COUNT; i++) {
@@ -33,6 +35,9 @@ void fit_min_start(fit_state *st, uint32_t free_mask, float step_scale, float to
     for (uint32_t p = 0; p < FIT_PARAM_COUNT; p++) {
         mn->step[p] = fm_minf(st->base_step[p] * step_scale, st->step_max[p]);
         mn->tol[p] = st->base_tol[p] * (tol_scale > 1.0f ? tol_scale : 1.0f);
+        // The fullness converges at tol where it is measured (the last stage, core/fit/init_start.c);
+        // AUTO's coarse stages only place it for that stage, at the ten times coarser step it had.
+        if (p == FIT_S && tol_scale > 1.0f) mn->tol[p] *= FIT_S_COARSE_TOL;
         mn->lo[p] = st->lo[p];
         mn->hi[p] = st->hi[p];
         if (!(mn->step[p] > mn->tol[p])) mn->step[p] = 2.0f * mn->tol[p];

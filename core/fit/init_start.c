@@ -24,7 +24,8 @@ void fit_init_limits(fit_state *st) {
     // precision_small_ridge: s 0.021; at tol s 0.004, h -0.001 %). At 2-5 tol it read h -0.37 .. -0.04 %
     // (where the search stops in the valley is not set by s's tolerance); what tol costs is kept small
     // by the central difference of s's derivative (core/fit_cost.c: LM keeps the last stage instead of
-    // handing it to the pattern search; shipped scan 277 evaluations, 323 with the forward one).
+    // handing it to the pattern search; shipped scan 277 evaluations, 323 with the forward one) and by
+    // the coarse stages' ten times coarser tolerance on s (core/fit_pattern.c: 273).
     float tl[FIT_PARAM_COUNT] = {10.0f * tol * sf, tol * sf, tol * fm_minf(sf, hs), tol * sf / ha,
                                  tol * sf / hl, tol * sf / hl, tol * hs, tol * w, 10.0f * tol * a,
                                  3.0f * tol * sf, 3.0f * tol * sf, 3.0f * tol * sf, 3.0f * tol * sf,
