@@ -5,21 +5,21 @@
 // and grid (aspect ratio h / w changes the fit's orthogonal distances, so one size alone would not do);
 // the first of each on a grid along the ridge, the second across it at 61 deg.
 // Tolerances, relative: the issue asks for 0.1 % in h and w. The cosine (default member, s = 0) and the
-// gaussian (long-tailed end, s = -1) meet it (measured: cosine h -0.001 % / +0.003 %, w +0.059 % /
-// +0.052 %; gaussian h -0.017 % / +0.008 %, w +0.004 % / -0.021 %; the cosine on the grid along it at six
-// phases of the grid: h within 0.054 %, w +0.049 .. +0.085 %: the fit's least squares leaves out the
+// gaussian (long-tailed end, s = -1) meet it (measured: cosine h -0.023 % / -0.018 %, w +0.074 % /
+// +0.070 %; gaussian h -0.001 % / +0.005 %, w +0.003 % / -0.020 %; the cosine on the grid along it at six
+// phases of the grid: h within 0.037 %, w +0.053 .. +0.083 %: the fit's least squares leaves out the
 // foot band, on which the cosine table reads w +0.045 % (tools/derive_profile_tables.py check); a table
 // derived without it read -0.011 .. +0.060 % here but let the fit report a step as a ridge:
 // core/ridge_profile.c). Before, with the paper's 11 control points, the
 // cosine read h +0.24 %: its crest sat on a knot (the centre control point), where a cubic B-spline's
 // third derivative jumps, so no table could take a cosine's crest; 12 points put the crest mid-span
 // (core/ridge_profile.c, where the tables' derivation is). The bead (s = 1) does NOT meet it: h -0.11 %, w
-// -0.20 % along (a grid row on its foot), h -0.17 %, w +0.13 % across; asserted at 0.2 % in h and 0.25 %
+// -0.18 % along (a grid row on its foot), h -0.17 %, w +0.13 % across; asserted at 0.2 % in h and 0.25 %
 // in w so that a regression shows: the table's worst reading is 0.20 % (rows on the foot: w -0.199 %,
 // tools/derive_profile_tables.py check) and the fit's stop adds some hundredths, as the cosine's w shows
-// (up to +0.085 % where its table reads 0.000 % on every point). Cause: a cubic B-spline with flat wings cannot take a
-// semicircle's vertical foot; its best member misses the circle by up to 0.5 % of h near the foot and the
-// misfit, seen through a scan's few rows (ten across this bead), moves h and w with the grid's phase. The
+// (up to +0.083 % where its table reads 0.000 % on every point). Cause: a cubic B-spline with flat
+// wings cannot take a semicircle's vertical foot; its best member misses the circle by up to 0.5 % of h
+// near the foot and the misfit, seen through a scan's few rows (ten across this bead), moves h and w with the grid's phase. The
 // 11-point bead end met the base 1.5 % of h outside the circle's foot, so a row on the foot (here: 1.5 mm
 // = 5 x 0.3 mm) lay under its wall and pulled w in by 1.6 %; the 12-point end's table is chosen on the
 // worst reading over scans with and without a row on the foot (ridge_profile.c), which brought that case
