@@ -30,7 +30,7 @@
 //   it (corpus neg_step/0), so it is not taken.
 // - PROFILE_LONG (s = -1), the gaussian of FWHM w: the outermost point kept within 1.66 w (the wings'
 //   least width grows with it: ridge_a_over_w_min; the gaussian is 5e-4 of its crest there); reads h
-//   and w within 1e-5, rms 5.5e-4 h.
+//   and w within 1e-5 on every point (on the fit's points h -0.016 %, w +0.024 %), rms 5.5e-4 h.
 // - PROFILE_FULL (s = 1), the semicircle of radius h on the base (FWHM sqrt(3) h): the objective is
 //   the worst reading over four scans of it, the dense one and rows at 0.2 h and 0.13 h spacing with a
 //   row ON the foot (phase 0; 0.2 h also at phase 1/2), because a row on the foot lies under the

@@ -19,8 +19,8 @@
 // tools/derive_profile_tables.py check) and the fit's stop adds some hundredths, as the cosine's w shows
 // (up to +0.083 % where its table reads 0.000 % on every point). Cause: a cubic B-spline with flat
 // wings cannot take a semicircle's vertical foot; its best member misses the circle by up to 0.5 % of h
-// near the foot and the misfit, seen through a scan's few rows (ten across this bead), moves h and w with the grid's phase. The
-// 11-point bead end met the base 1.5 % of h outside the circle's foot, so a row on the foot (here: 1.5 mm
+// near the foot and the misfit, seen through a scan's few rows (ten across this bead), moves h and w
+// with the grid's phase. The 11-point bead end met the base 1.5 % of h outside the circle's foot, so a row on the foot (here: 1.5 mm
 // = 5 x 0.3 mm) lay under its wall and pulled w in by 1.6 %; the 12-point end's table is chosen on the
 // worst reading over scans with and without a row on the foot (ridge_profile.c), which brought that case
 // to -0.20 % at the price of the grid across (-0.17 % from +0.02 %). Each figure fails for a family that

@@ -11,7 +11,8 @@ A table T is judged as the fit judges it: a member of fixed T, free scale in h a
 fitted by least squares of the orthogonal distances to the exact target profile; its READING is the
 height and the FWHM (ridge_measure) of that fitted member against the target's.
 
-  check                 the readings of the tables now in core/ridge_profile.c (parsed from the file)
+  check                 the readings of the tables now in core/ridge_profile.c (parsed from the file), on
+                        the points the fit's least squares keeps and on every point
   derive default|long|full [--evals N] [--scratch]
                         Nelder-Mead on the table (start: the table in the file, or with --scratch the
                         rms-best table of a free least-squares fit); prints the table as C
@@ -104,12 +105,13 @@ def foot_cut(ys, zs, height, fwhm):
     return ys[keep], zs[keep]
 
 
-def reading(tab, kind, ys, zs, aspect=1.0):
+def reading(tab, kind, ys, zs, aspect=1.0, foot=True):
     """(h error, FWHM error, rms) of the member of table tab fitted to the points (ys, zs * aspect)
-    the fit's least squares uses (the foot band left out)."""
+    the fit's least squares uses (the foot band left out; foot=False: every point)."""
     tab = np.asarray(tab, float)
     _, height, fwhm = target(kind, np.zeros(1))
-    ys, zs = foot_cut(np.asarray(ys), np.asarray(zs), height, fwhm)
+    if foot:
+        ys, zs = foot_cut(np.asarray(ys), np.asarray(zs), height, fwhm)
 
     def resid(p):
         y, z = curve(tab, p[0], p[1], a=6.0 * max(1.0, tab[0]))
@@ -214,9 +216,13 @@ def c_table(v):
 
 
 def report(name, tab, kind, sets):
+    """Each set's reading on the points the fit keeps, then on every point (as the tables in the file
+    were derived)."""
     for label, (ys, zs) in sets:
         eh, ew, rms = reading(tab, kind, ys, zs)
-        print('  %-8s %-9s %-22s h %+.3f %%  w %+.3f %%  rms %.2g' % (name, kind, label, 100 * eh, 100 * ew, rms))
+        ah, aw, _ = reading(tab, kind, ys, zs, foot=False)
+        print('  %-8s %-9s %-23s h %+.3f %%  w %+.3f %%  rms %.2g   every point: h %+.3f %%  w %+.3f %%'
+              % (name, kind, label, 100 * eh, 100 * ew, rms, 100 * ah, 100 * aw))
 
 
 def check():
