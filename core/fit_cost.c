@@ -1,7 +1,8 @@
 // The objective: parameters -> (cached) template sample -> pose -> distances to the scan.
-// Stages marked surface_only (AUTO's refinement) minimise instead the mean squared orthogonal
-// distance from the footprint's scan points to the template profile (Huber beyond ls_cap, outliers
-// beyond FIT_HUBER_FAR caps), which has no point-spacing floor and no bumps at sub-spacing scale,
+// Stages marked surface_only (AUTO's refinement) minimise instead the mean squared residual of the
+// footprint's scan points to the template profile (the orthogonal distance, or with noise mostly along
+// the base normal the height over the profile weighted by its slope: ls_residual; Huber beyond ls_cap,
+// outliers beyond FIT_HUBER_FAR caps), which has no point-spacing floor and no bumps at sub-spacing scale,
 // unlike the point-to-point M, plus the template's side (fit_cover.c: probes on the template to their
 // nearest scan points), so that stage is two-sided like the M stages, and the bend's gauge.
 // M is the paper's eq. 4 (plain mean over template points of the capped nearest distance, warm-started
@@ -98,7 +99,9 @@ void fit_profile_init(fit_state *st) {
     ridge_template *t = &st->tmpl[0];
     st->tkey_valid[0] = false;
     st->unit_n = 0;
+    st->ls_eps = 1.0f; // unweighted until a surface stage estimates the noise's shape
     st->ps.valid = st->ps_dh.valid = st->ps_dw.valid = st->ps_ds.valid = st->ps_s0.valid = false;
+    st->direct_valid = false;
     // A fixed valid shape: the sampler cannot refuse it (unit_n = 0 would make every residual |z|).
     if (ridge_sample(&s, FIT_SURFACE_M, t) != CORE_OK || t->prof_n < 2u) return;
     uint32_t n = 0;
@@ -112,27 +115,29 @@ void fit_profile_init(fit_state *st) {
 // the ball-centre envelope, or that moved down by r), with its segment vectors, inverse squared
 // lengths and the cell table (cached: nothing to do when pf already holds (h, w)).
 // A fuller bump (s > 0, or direct) is sampled straight from its control points at FIT_DIRECT_N
-// uniform curve parameters (cheap: no template sample), then scaled the same way.
-#define FIT_DIRECT_PER_SPAN 16u
-#define FIT_DIRECT_N (FIT_DIRECT_PER_SPAN * (RIDGE_PROFILE_CPS - 3u) + 1u)
-_Static_assert(FIT_DIRECT_N <= RIDGE_PROFILE_SAMPLES_MAX, "direct profile samples over capacity");
-static uint32_t unit_direct(float s, float h, float w, float *y, float *z) {
-    float cy[RIDGE_PROFILE_CPS], cz[RIDGE_PROFILE_CPS];
-    ridge_profile_controls_full(1.0f, 1.0f, ridge_a_over_w_min(s), s, cy, cz);
-    for (uint32_t j = 0; j < FIT_DIRECT_N; j++) {
-        float N[SPLINE_ORDER];
-        uint32_t f = spline_basis(RIDGE_PROFILE_CPS, (float)j / (float)(FIT_DIRECT_N - 1u), N, 0);
-        float uy = N[0] * cy[f] + N[1] * cy[f + 1u] + N[2] * cy[f + 2u] + N[3] * cy[f + 3u];
-        float uz = N[0] * cz[f] + N[1] * cz[f + 1u] + N[2] * cz[f + 2u] + N[3] * cz[f + 3u];
-        y[j] = w * uy, z[j] = h * uz;
+// uniform curve parameters (cheap: no template sample; the unit bump of the last s is kept in
+// st->direct_y / direct_z), then scaled the same way.
+static uint32_t unit_direct(fit_state *st, float s, float h, float w, float *y, float *z) {
+    if (!st->direct_valid || st->direct_s != s) {
+        float cy[RIDGE_PROFILE_CPS], cz[RIDGE_PROFILE_CPS];
+        ridge_profile_controls_full(1.0f, 1.0f, ridge_a_over_w_min(s), s, cy, cz);
+        for (uint32_t j = 0; j < FIT_DIRECT_N; j++) {
+            float N[SPLINE_ORDER];
+            uint32_t f = spline_basis(RIDGE_PROFILE_CPS, (float)j / (float)(FIT_DIRECT_N - 1u), N, 0);
+            st->direct_y[j] = N[0] * cy[f] + N[1] * cy[f + 1u] + N[2] * cy[f + 2u] + N[3] * cy[f + 3u];
+            st->direct_z[j] = N[0] * cz[f] + N[1] * cz[f + 1u] + N[2] * cz[f + 2u] + N[3] * cz[f + 3u];
+        }
+        st->direct_s = s;
+        st->direct_valid = true;
     }
+    for (uint32_t j = 0; j < FIT_DIRECT_N; j++) y[j] = w * st->direct_y[j], z[j] = h * st->direct_z[j];
     return FIT_DIRECT_N;
 }
 
-static void profile_build(const fit_state *st, fit_profile *pf, float h, float w, float s, bool direct) {
+static void profile_build(fit_state *st, fit_profile *pf, float h, float w, float s, bool direct) {
     if (pf->valid && pf->h == h && pf->w == w && pf->s == s && pf->direct == direct) return;
     uint32_t n = st->unit_n;
-    if (s != 0.0f || direct) n = unit_direct(s, h, w, pf->y, pf->z);
+    if (s != 0.0f || direct) n = unit_direct(st, s, h, w, pf->y, pf->z);
     else
         for (uint32_t k = 0; k < n; k++) pf->y[k] = w * st->unit_y[k], pf->z[k] = h * st->unit_z[k];
     if (st->cfg.probe != RIDGE_PROBE_SURFACE && st->cfg.tip_r > 0.0f && n >= 2u) {
@@ -183,45 +188,71 @@ static inline float segment_d2(const fit_profile *pf, uint32_t k, float y, float
     return dy * dy + dz * dz;
 }
 
+// The segment of *pf under y (inside the polyline's span): fit_profile_segment, inlined here for the
+// footprint loops.
+static inline uint32_t profile_segment(const fit_profile *pf, float y) {
+    uint32_t n = pf->n;
+    float cf = (y - pf->lut_y0) * pf->lut_inv;
+    uint32_t c = cf > 0.0f ? (cf < (float)(RIDGE_PROFILE_SAMPLES_MAX - 1u) ? (uint32_t)cf : RIDGE_PROFILE_SAMPLES_MAX - 1u) : 0u;
+    uint32_t k = pf->lut[c];
+    for (uint32_t s = 0; s < n && k > 0u && pf->y[k] > y; s++) k--;        // rounding of the cell
+    for (uint32_t s = 0; s < n && k + 2u < n && pf->y[k + 1u] <= y; s++) k++; // y[k] <= y < y[k + 1]
+    return k;
+}
+
+// profile_nearest goes into each footprint loop whole (GCC and Clang keep it out of line otherwise, a
+// call with the profile's fields reloaded for each of a fit's million queries: 2.6 % of a region
+// scan's fit); other compilers only lose that layout.
+#if defined(__GNUC__)
+#define FIT_COST_INLINE inline __attribute__((always_inline))
+#else
+#define FIT_COST_INLINE inline
+#endif
+
+// Where profile_nearest found the nearest point: a segment index (below n - 1), or one of these.
+#define PROFILE_NEAR_CAP UINT32_MAX         // nothing below the cap
+#define PROFILE_NEAR_LO (UINT32_MAX - 1u)   // the flat continuation left of the polyline, at z[0]
+#define PROFILE_NEAR_HI (UINT32_MAX - 2u)   // the flat continuation right of it, at z[n - 1]
+
 // Orthogonal distance in the local (y, z) plane from (y, z) to the profile polyline *pf (flat
 // continuation beyond its ends), at most cap: the segment under y (from the cell table), then a walk
 // outwards on both sides that stops once a segment's nearer end is farther across than the best
 // distance so far (or the cap): exact below the cap, usually a few segments (none over the flat base).
-// Bounded by n.
-// *near_y, *near_z: the nearest point (when the distance is below the cap).
-static inline float profile_nearest(const fit_profile *pf, float y, float z, float cap, float *near_y, float *near_z) {
+// Bounded by n. *where: the nearest point's place, for profile_near_point (most callers need the
+// distance alone, so the point itself is not computed here).
+static FIT_COST_INLINE float profile_nearest(const fit_profile *pf, float y, float z, float cap, uint32_t *where) {
     uint32_t n = pf->n;
     const float *py = pf->y, *pz = pf->z;
-    *near_y = y, *near_z = 0.0f;
+    *where = PROFILE_NEAR_CAP;
     if (n < 2u) return fm_minf(fm_absf(z), cap);
     // Over a flat end and nearer to it than to the rest (which lies beyond flat_lo / flat_hi across):
     // the distance to the flat line, with no search (most of the footprint is base).
     if (y <= pf->flat_lo) {
         float d = fm_absf(z - pz[0]);
         if (pf->flat_lo - y >= d) {
-            *near_z = pz[0];
+            *where = PROFILE_NEAR_LO;
             return fm_minf(d, cap);
         }
     } else if (y >= pf->flat_hi) {
         float d = fm_absf(z - pz[n - 1u]);
         if (y - pf->flat_hi >= d) {
-            *near_z = pz[n - 1u];
+            *where = PROFILE_NEAR_HI;
             return fm_minf(d, cap);
         }
     }
     float best2 = cap * cap;
-    uint32_t kb = UINT32_MAX;  // nearest segment (UINT32_MAX: an end's flat continuation or the cap)
+    uint32_t kb = PROFILE_NEAR_CAP;
     uint32_t right, left; // first segment to try on each side (left: UINT32_MAX for none)
     if (y <= py[0]) {
         float d2 = (z - pz[0]) * (z - pz[0]);
-        if (d2 < best2) best2 = d2, *near_z = pz[0];
+        if (d2 < best2) best2 = d2, kb = PROFILE_NEAR_LO;
         right = 0u, left = UINT32_MAX;
     } else if (y >= py[n - 1u]) {
         float d2 = (z - pz[n - 1u]) * (z - pz[n - 1u]);
-        if (d2 < best2) best2 = d2, *near_z = pz[n - 1u];
+        if (d2 < best2) best2 = d2, kb = PROFILE_NEAR_HI;
         right = n, left = n - 2u;
     } else {
-        uint32_t lo = fit_profile_segment(pf, y);
+        uint32_t lo = profile_segment(pf, y);
         float d2 = segment_d2(pf, lo, y, z);
         if (d2 < best2) best2 = d2, kb = lo;
         right = lo + 1u, left = lo > 0u ? lo - 1u : UINT32_MAX;
@@ -239,17 +270,80 @@ static inline float profile_nearest(const fit_profile *pf, float y, float z, flo
         if (d2 < best2) best2 = d2, kb = j;
         if (j == 0u) break;
     }
-    if (kb != UINT32_MAX) {
-        float qy = y - py[kb], qz = z - pz[kb];
-        float f = fm_clampf((qy * pf->ey[kb] + qz * pf->ez[kb]) * pf->il2[kb], 0.0f, 1.0f);
-        *near_y = py[kb] + f * pf->ey[kb], *near_z = pz[kb] + f * pf->ez[kb];
-    }
+    *where = kb;
     return fm_sqrtf(best2);
 }
 
+// The nearest point (*near_y, *near_z) of profile_nearest's answer `where` for (y, z): (y, 0) when it
+// found nothing below the cap.
+static void profile_near_point(const fit_profile *pf, uint32_t where, float y, float z, float *near_y, float *near_z) {
+    *near_y = y, *near_z = 0.0f;
+    if (where == PROFILE_NEAR_LO) *near_z = pf->z[0];
+    else if (where == PROFILE_NEAR_HI) *near_z = pf->z[pf->n - 1u];
+    else if (where != PROFILE_NEAR_CAP) {
+        float qy = y - pf->y[where], qz = z - pf->z[where];
+        float f = fm_clampf((qy * pf->ey[where] + qz * pf->ez[where]) * pf->il2[where], 0.0f, 1.0f);
+        *near_y = pf->y[where] + f * pf->ey[where], *near_z = pf->z[where] + f * pf->ez[where];
+    }
+}
+
 static inline float profile_distance(const fit_state *st, float y, float z, float cap) {
-    float ny, nz;
-    return profile_nearest(&st->ps, y, z, cap, &ny, &nz);
+    uint32_t where;
+    return profile_nearest(&st->ps, y, z, cap, &where);
+}
+
+// The surface least squares' residual. Orthogonal residuals see a point's noise only across the
+// profile: with noise of variance s_u^2 along the base normal u (the template's z) and s_t^2 across it
+// (eps = s_t^2 / s_u^2), E[d^2] = d0^2 + s_u^2 (c^2 + eps (1 - c^2)), c = n . u the cosine of the
+// profile's slope under the point. A height map's noise is vertical (eps near 0), so steep flanks carry
+// less of it and the plain sum of squares bought noise away by steepening the template: h read high,
+// growing with the noise's square (+1 % at 0.2 mm on a 2 mm cosine from the probe, +0.4 % from the
+// laser, whose noise is along the camera ray). Dividing d by sqrt(c^2 + eps (1 - c^2)) (the first-order,
+// Sampson, likelihood residual) took only half of it away: the orthogonal distance to a curved profile
+// has a second-order part, the curvature times the noise's square along the tangent, which moves the
+// optimum by as much (the geometric circle fit's radius bias, sigma^2 / 2R). So the residual is the
+// height above the profile at the point's across position, v = z - g(y), over sqrt(1 + eps g'(y)^2):
+// with noise along u, v is the noise itself whatever the profile's slope or curvature, E[r^2] = r0^2 +
+// s_u^2 for eps 0; for a straight flank and any eps it is the Mahalanobis distance, whose square has
+// the mean s_u^2 + r0^2 on every slope. eps is estimated from the scan (fit_footprint_noise_shape), 1
+// (the plain orthogonal distance, as before) when the scan does not decide it, never below
+// FIT_LS_EPS_MIN: there the noise is no longer along u (a probe's lateral error, a ball tip's
+// envelope, a laser's oblique ray), and a wall's residual stays bounded. The weight 1 + eps g'^2 is
+// linear between the vertices, so the objective stays continuous in the shape and pose.
+#define FIT_LS_EPS_MIN 0.02f
+// The squared slope a wall counts with (a vertical segment: 1 / tan^2 of 3 deg).
+#define FIT_LS_SLOPE2_MAX 365.0f
+
+// g'^2 of segment k, at most FIT_LS_SLOPE2_MAX.
+static inline float segment_slope2(const fit_profile *pf, uint32_t k) {
+    float ey = pf->ey[k], ez = pf->ez[k];
+    return ez * ez < FIT_LS_SLOPE2_MAX * ey * ey ? ez * ez / (ey * ey) : FIT_LS_SLOPE2_MAX;
+}
+
+// g'^2 at vertex k: the mean of its two segments'; 0 on the flat ends (the weight leaves the base
+// continuously).
+static inline float vertex_slope2(const fit_profile *pf, uint32_t k) {
+    if (k == 0u || k + 1u >= pf->n || !(pf->y[k] > pf->flat_lo && pf->y[k] < pf->flat_hi)) return 0.0f;
+    return 0.5f * (segment_slope2(pf, k - 1u) + segment_slope2(pf, k));
+}
+
+// The weighted residual (z - g(y)) / sqrt(1 + eps g'(y)^2) at (y, z) on *pf (signed: + above the
+// profile), with its gradient in (y, z) in (*gy, *gz). For st->ls_eps < 1 only.
+static float ls_residual(const fit_state *st, const fit_profile *pf, float y, float z, float *gy, float *gz) {
+    uint32_t n = pf->n;
+    *gy = 0.0f, *gz = 1.0f;
+    if (n < 2u) return z;
+    if (y <= pf->flat_lo) return z - pf->z[0];
+    if (y >= pf->flat_hi) return z - pf->z[n - 1u];
+    uint32_t k = profile_segment(pf, y);
+    float ey = pf->ey[k];
+    if (!(ey > 0.0f)) return z - pf->z[k];
+    float t = fm_clampf((y - pf->y[k]) / ey, 0.0f, 1.0f), slope = pf->ez[k] / ey, eps = st->ls_eps;
+    float q0 = 1.0f + eps * vertex_slope2(pf, k), q1 = 1.0f + eps * vertex_slope2(pf, k + 1u);
+    float q = q0 + t * (q1 - q0), s = 1.0f / fm_sqrtf(q), v = z - (pf->z[k] + t * pf->ez[k]);
+    *gz = s;
+    *gy = -slope * s - 0.5f * v * ((q1 - q0) / ey) * s * s * s;
+    return v * s;
 }
 
 // The template's footprint in its bent local frame, shared by every footprint loop so they select the
@@ -306,23 +400,36 @@ static inline bool footprint_local(const footprint_frame *f, const pose *ps, con
 // moves made each trial step's cost jump, by far more than a noise-free fit's whole residual sum, so
 // the Levenberg-Marquardt steps were refused and the fit stopped short of its minimum. A point beyond
 // the current template's ends keeps its cross-section distance, so sliding off still costs.
+// The first evaluation lists those points (st->ls_idx): while the footprint list is not gathered
+// again, a loop visits the listed points alone, with no second transform per point to test them
+// against the first template, and the same points in the same order as the test would pass.
 typedef struct ls_select {
-    bool fixed;
+    bool fixed, listed;
     footprint_frame f0;
     const pose *ps0;
+    const uint32_t *idx; // the points to visit: idx[0], idx[stride], ... below n
+    uint32_t n, stride;
 } ls_select;
 
-static void ls_select_of(const fit_state *st, ls_select *sel) {
+// The selection of a footprint loop at the given stride (after the footprint list is up to date).
+static void ls_select_of(const fit_state *st, uint32_t stride, ls_select *sel) {
+    if (stride == 0u) stride = 1u;
     sel->fixed = st->stage_surface && st->ls_ref != 0u;
-    if (sel->fixed) footprint_frame_of(st->ls_v, &sel->f0);
+    sel->listed = sel->fixed && st->ls_list && st->ls_stride == stride;
+    if (sel->fixed && !sel->listed) footprint_frame_of(st->ls_v, &sel->f0);
     sel->ps0 = &st->ls_pose;
+    sel->idx = sel->listed ? st->ls_idx : st->fp_idx;
+    sel->n = sel->listed ? st->ls_ref : st->fp_n;
+    sel->stride = sel->listed ? 1u : stride;
 }
 
 static inline bool ls_local(const ls_select *sel, const footprint_frame *f, const pose *ps, const bins *b, uint32_t i,
                             float l[3], float *ly, float *lz) {
     if (!sel->fixed) return footprint_local(f, ps, b, i, l, ly, lz);
-    float l0[3], y0, z0;
-    if (!footprint_local(&sel->f0, sel->ps0, b, i, l0, &y0, &z0)) return false;
+    if (!sel->listed) {
+        float l0[3], y0, z0;
+        if (!footprint_local(&sel->f0, sel->ps0, b, i, l0, &y0, &z0)) return false;
+    }
     (void)footprint_place(f, ps, b, i, l, ly, lz);
     return true;
 }
@@ -372,6 +479,7 @@ static void footprint_gather(fit_state *st, const pose *ps, const float v[FIT_PA
         if (pass == 1u) st->fp_n = n;
     }
     st->fp_owned = owned;
+    st->ls_list = false; // the surface stage's list may hold points this one has not: its test again
     st->fp_pose = *ps;
     st->fp_len = v[FIT_LEN], st->fp_a = v[FIT_A];
     st->fp_margin = margin;
@@ -392,6 +500,67 @@ static bool footprint_covers(const fit_state *st, const pose *ps, const float v[
     return moved < 0.5f * st->fp_margin;
 }
 
+// The squared in-plane distance within which two consecutive points of the list, taken every
+// `stride`-th, are neighbours: the subset's and the list's strides through the scan apart,
+// FIT_NEIGHBOUR_GAP times.
+static float neighbour_gap2(const fit_state *st, uint32_t stride) {
+    const bins *b = st->scan;
+    float gap = FIT_NEIGHBOUR_GAP * st->spacing * (float)(b->n / (st->sub_n ? st->sub_n : 1u) + 1u) *
+                (float)(st->sub_n / (st->fp_n ? st->fp_n : 1u) > 1u ? 2u : 1u) * (float)stride;
+    return gap * gap;
+}
+
+// The pairs fit_footprint_noise_shape needs, and the least variance of their c^2 (a footprint with
+// next to no slope among its pairs cannot tell the noise across from the noise along u).
+#define FIT_LS_SHAPE_PAIRS_MIN 32u
+#define FIT_LS_SHAPE_XVAR_MIN 1e-3f
+
+// fit_footprint_noise_shape at pose ps (footprint gathered, st->ps the profile of v). Half the squared
+// difference of two neighbours' signed residuals is their noise's variance across the profile (the
+// misfit, smooth, cancels), s_u^2 (c^2 + eps (1 - c^2)) = a + b c^2: a line in c^2 whose value at 0 over
+// its value at 1 is eps.
+static void noise_shape(fit_state *st, const pose *ps, const float v[FIT_PARAMS_MAX]) {
+    st->ls_eps = 1.0f;
+    float hs, foot_lo, foot_hi, foot_y;
+    foot_band(st, v, &hs, &foot_lo, &foot_hi, &foot_y);
+    footprint_frame f;
+    footprint_frame_of(v, &f);
+    uint32_t stride = st->sub_n / (st->stage_sub ? st->stage_sub : 1u);
+    if (stride == 0u) stride = 1u;
+    const float cap = st->ls_cap, near2 = neighbour_gap2(st, stride);
+    float n = 0.0f, sx = 0.0f, sxx = 0.0f, sq = 0.0f, sxq = 0.0f, r_prev = 0.0f, c2_prev = 1.0f, l_prev[2] = {0, 0};
+    bool have_prev = false;
+    for (uint32_t j = 0; j < st->fp_n; j += stride) {
+        float l[3], ly = 0.0f, lz = 0.0f, ny, nz;
+        uint32_t where = PROFILE_NEAR_CAP;
+        bool used = footprint_local(&f, ps, st->scan, st->fp_idx[j], l, &ly, &lz);
+        used = used && !(hs * lz > foot_lo && hs * lz < foot_hi && fm_absf(ly) < foot_y);
+        float d = used ? profile_nearest(&st->ps, ly, lz, cap, &where) : cap;
+        if (!(d < cap)) { // outside the least squares or an outlier: breaks the chain of neighbours
+            have_prev = false;
+            continue;
+        }
+        profile_near_point(&st->ps, where, ly, lz, &ny, &nz);
+        float r = lz >= nz ? d : -d, c2 = 1.0f;
+        if (ly > st->ps.flat_lo && ly < st->ps.flat_hi) { // on the bump: its segment's cos^2 = 1 / (1 + g'^2)
+            uint32_t k = profile_segment(&st->ps, ly);
+            c2 = 1.0f / (1.0f + segment_slope2(&st->ps, k));
+        }
+        float dx = l[0] - l_prev[0], dy = l[1] - l_prev[1];
+        if (have_prev && dx * dx + dy * dy <= near2) {
+            float e = r - r_prev, q = 0.5f * e * e, x = 0.5f * (c2 + c2_prev);
+            n += 1.0f, sx += x, sxx += x * x, sq += q, sxq += x * q;
+        }
+        have_prev = true, r_prev = r, c2_prev = c2, l_prev[0] = l[0], l_prev[1] = l[1];
+    }
+    if (n < (float)FIT_LS_SHAPE_PAIRS_MIN) return;
+    float mx = sx / n, mq = sq / n, vx = sxx / n - mx * mx;
+    if (!(vx > FIT_LS_SHAPE_XVAR_MIN)) return;
+    float slope = (sxq / n - mx * mq) / vx, at0 = mq - slope * mx, at1 = at0 + slope;
+    if (!(at1 > 0.0f)) return;
+    st->ls_eps = fm_clampf(at0 / at1, FIT_LS_EPS_MIN, 1.0f);
+}
+
 // Footprint residuals of T(v) at pose ps: over the listed subset points lying under the template
 // (|x| <= len/2, |y - bend| <= a/2), every `stride`-th, the orthogonal (y, z) distance to the profile,
 // capped at `cap`; the mean of d (squared = false) or d^2 (true), and the count. A template with no
@@ -407,21 +576,25 @@ static float footprint_term(fit_state *st, const pose *ps, const float v[FIT_PAR
     const bins *b = st->scan;
     footprint_frame f;
     footprint_frame_of(v, &f);
-    uint32_t stride = st->sub_n / (nsub ? nsub : 1u);
-    if (stride == 0u) stride = 1u;
     float sum = 0.0f;
     uint32_t count = 0, under = 0;
     const bool surface_ls = squared && st->stage_surface;
+    const bool record = surface_ls && st->ls_ref == 0u; // the stage's first evaluation lists its points
+    if (record) noise_shape(st, ps, v);                  // the stage's weights, fixed with its points
     ls_select sel;
-    ls_select_of(st, &sel);
-    sel.fixed = sel.fixed && surface_ls;
-    for (uint32_t j = 0; j < st->fp_n; j += stride) {
+    ls_select_of(st, st->sub_n / (nsub ? nsub : 1u), &sel);
+    if (!surface_ls) sel.fixed = sel.listed = false, sel.idx = st->fp_idx, sel.n = st->fp_n;
+    for (uint32_t j = 0; j < sel.n; j += sel.stride) {
         float l[3], ly, lz;
-        if (!ls_local(&sel, &f, ps, b, st->fp_idx[j], l, &ly, &lz)) continue;
+        uint32_t i = sel.idx[j];
+        if (!ls_local(&sel, &f, ps, b, i, l, &ly, &lz)) continue;
+        if (record) st->ls_idx[under] = i; // under < fp_n <= FIT_FOOTPRINT_MAX <= FIT_SUBSET_MAX
         under++;
         float zl = hs * lz;
         if (zl > foot_lo && zl < foot_hi && fm_absf(ly) < foot_y) continue;
-        float d = profile_distance(st, ly, lz, surface_ls ? FIT_HUBER_FAR * cap : cap);
+        float d, gy, gz;
+        if (surface_ls && st->ls_eps < 1.0f) d = fm_absf(ls_residual(st, &st->ps, ly, lz, &gy, &gz));
+        else d = profile_distance(st, ly, lz, surface_ls ? FIT_HUBER_FAR * cap : cap);
         sum += surface_ls ? huber_loss(d, cap) : squared ? d * d : d;
         count++;
     }
@@ -433,10 +606,11 @@ static float footprint_term(fit_state *st, const pose *ps, const float v[FIT_PAR
         // covers scan there): the band's edges move with h and the pose, and counting its points as
         // lost outliers made every step that moves a few points across an edge cost cap^2 each,
         // far above a noise-free fit's whole residual sum, so the least squares stopped short.
-        if (st->ls_ref == 0u) {
+        if (record) {
             st->ls_ref = under;
             st->ls_pose = *ps;
             for (uint32_t p = 0; p < FIT_PARAMS_MAX; p++) st->ls_v[p] = v[p];
+            st->ls_list = true, st->ls_stride = sel.stride;
         }
         uint32_t lost = under < st->ls_ref ? st->ls_ref - under : 0u;
         if (lost) return (sum + cap * cap * (float)lost) / (float)(count + lost);
@@ -576,6 +750,17 @@ static void bend_gauge_rows(const float v[FIT_PARAMS_MAX], uint32_t np, const ui
 #define FIT_LM_DS 0.005f
 #define FIT_LM_DANGLE 1e-3f
 
+// The residual of the least squares at (y, z) on *pf: the weighted one (ls_residual) or the orthogonal
+// distance capped at lim.
+static inline float residual_on(const fit_state *st, const fit_profile *pf, bool weighted, float y, float z, float lim) {
+    if (weighted) {
+        float gy, gz;
+        return ls_residual(st, pf, y, z, &gy, &gz);
+    }
+    uint32_t where;
+    return profile_nearest(pf, y, z, lim, &where);
+}
+
 // fit_footprint_normal_eq's pass; with u (2 x np, row-major), also each point's squared residual d^2
 // times (J u_k)^2 into acc[k], d^2 into acc[2] and the count into acc[3].
 static core_err normal_eq_pass(fit_state *st, const float v[FIT_PARAMS_MAX], uint32_t np,
@@ -624,23 +809,31 @@ static core_err normal_eq_pass(fit_state *st, const float v[FIT_PARAMS_MAX], uin
     footprint_frame f;
     footprint_frame_of(v, &f);
     float half_len = f.half_len, L2 = f.L2;
-    uint32_t stride = st->sub_n / (st->stage_sub ? st->stage_sub : 1u);
-    if (stride == 0u) stride = 1u;
     ls_select sel;
-    ls_select_of(st, &sel);
+    ls_select_of(st, st->sub_n / (st->stage_sub ? st->stage_sub : 1u), &sel);
+    const bool weighted = st->ls_eps < 1.0f;
     uint32_t rows = 0; // the scan side's points in the least squares (capped ones too: they count in its mean)
-    for (uint32_t j = 0; j < st->fp_n; j += stride) {
+    for (uint32_t j = 0; j < sel.n; j += sel.stride) {
         float l[3], ly, lz;
-        if (!ls_local(&sel, &f, &ps, bn, st->fp_idx[j], l, &ly, &lz)) continue;
+        if (!ls_local(&sel, &f, &ps, bn, sel.idx[j], l, &ly, &lz)) continue;
         // Bend weights at l[0], for the Jacobian only.
         float w1 = l[0] * (l[0] - half_len) / L2, w3 = l[0] * (l[0] + half_len) / L2;
         float zl = hs * lz;
         if (zl > foot_lo && zl < foot_hi && fm_absf(ly) < foot_y) continue;
         rows++;
-        float cy, cz, d = profile_nearest(&st->ps, ly, lz, lim, &cy, &cz);
-        if (!(d < lim) || !(d > 0.0f)) continue; // capped (constant) or on the profile (no direction)
-        float wt = d <= cap ? 1.0f : cap / d;    // the surface stages' Huber loss: its IRLS weight
-        float gy = (ly - cy) / d, gz = (lz - cz) / d;
+        float r, gy, gz; // the residual (signed for the weighted one) and its gradient in (ly, lz)
+        if (weighted) {
+            r = ls_residual(st, &st->ps, ly, lz, &gy, &gz);
+            if (!(fm_absf(r) < lim)) continue; // capped (constant)
+        } else {
+            uint32_t where;
+            float cy, cz;
+            r = profile_nearest(&st->ps, ly, lz, lim, &where);
+            if (!(r < lim) || !(r > 0.0f)) continue; // capped (constant) or on the profile (no direction)
+            profile_near_point(&st->ps, where, ly, lz, &cy, &cz);
+            gy = (ly - cy) / r, gz = (lz - cz) / r;
+        }
+        float ar = fm_absf(r), wt = ar <= cap ? 1.0f : cap / ar; // the surface stages' Huber loss: its IRLS weight
         float w1d = (2.0f * l[0] - half_len) / L2, w3d = (2.0f * l[0] + half_len) / L2;
         float ycd = w1d * v[FIT_C1Y] + w3d * v[FIT_C3Y], zcd = w1d * v[FIT_C1Z] + w3d * v[FIT_C3Z];
         // The cross-curvature's share: lz falls by k ly^2 / 2, so a move of ly by d moves lz by -k ly d.
@@ -654,12 +847,10 @@ static core_err normal_eq_pass(fit_state *st, const float v[FIT_PARAMS_MAX], uin
                 J[k] = gyk * (dl[1] - ycd * dl[0]) + gz * (dl[2] - zcd * dl[0]);
             } else if (p == FIT_H || p == FIT_W) {
                 const fit_profile *pf = p == FIT_H ? &st->ps_dh : &st->ps_dw;
-                float ny, nz;
-                J[k] = (profile_nearest(pf, ly, lz, lim, &ny, &nz) - d) / (p == FIT_H ? dh : dw);
+                J[k] = (residual_on(st, pf, weighted, ly, lz, lim) - r) / (p == FIT_H ? dh : dw);
             } else if (p == FIT_S) {
-                float ny, nz;
-                J[k] = (profile_nearest(&st->ps_ds, ly, lz, lim, &ny, &nz) -
-                        profile_nearest(&st->ps_s0, ly, lz, lim, &ny, &nz)) / ds;
+                float r_hi = residual_on(st, &st->ps_ds, weighted, ly, lz, lim);
+                J[k] = (r_hi - residual_on(st, &st->ps_s0, weighted, ly, lz, lim)) / ds;
             } else if (p == FIT_C1Y) {
                 J[k] = -gyk * w1;
             } else if (p == FIT_C1Z) {
@@ -672,19 +863,19 @@ static core_err normal_eq_pass(fit_state *st, const float v[FIT_PARAMS_MAX], uin
                 J[k] = 0.0f; // a, len, k: no derivative (fit_lm runs only without them)
             }
         }
-        for (uint32_t r = 0; r < np; r++) {
-            b[r] += wt * J[r] * d;
-            for (uint32_t c = r; c < np; c++) A[r * np + c] += wt * J[r] * J[c];
+        for (uint32_t q = 0; q < np; q++) {
+            b[q] += wt * J[q] * r;
+            for (uint32_t c = q; c < np; c++) A[q * np + c] += wt * J[q] * J[c];
         }
         if (u) {
             float ju0 = 0.0f, ju1 = 0.0f;
-            for (uint32_t r = 0; r < np; r++) ju0 += J[r] * u[r], ju1 += J[r] * u[np + r];
-            acc[0] += d * d * ju0 * ju0, acc[1] += d * d * ju1 * ju1, acc[2] += d * d, acc[3] += 1.0f;
+            for (uint32_t q = 0; q < np; q++) ju0 += J[q] * u[q], ju1 += J[q] * u[np + q];
+            acc[0] += r * r * ju0 * ju0, acc[1] += r * r * ju1 * ju1, acc[2] += r * r, acc[3] += 1.0f;
         }
     }
     if (st->stage_surface) { // the objective's template side (fit_evaluate); not the final covariance's
-        fit_cover_diff df = {need_h ? &st->ps_dh : 0, need_w ? &st->ps_dw : 0, need_s ? &st->ps_ds : 0,
-                             need_s ? &st->ps_s0 : 0, dh, dw, ds};
+        fit_cover_diff df = {need_h ? &st->ps_dh : 0, need_w ? &st->ps_dw : 0, need_s ? &st->ps_ds : 0, need_s ? &st->ps_s0 : 0, dh,
+                             dw, ds};
         fit_cover_rows(st, &ps, v, np, idx, D, G, &df, (float)rows, A, b);
         bend_gauge_rows(v, np, idx, (float)rows, A, b);
     }
@@ -707,15 +898,7 @@ core_err fit_footprint_noise_rows(fit_state *st, const float v[FIT_PARAMS_MAX], 
     return normal_eq_pass(st, v, np, idx, A, b, u, acc);
 }
 
-uint32_t fit_profile_segment(const fit_profile *pf, float y) {
-    uint32_t n = pf->n;
-    float cf = (y - pf->lut_y0) * pf->lut_inv;
-    uint32_t c = cf > 0.0f ? (cf < (float)(RIDGE_PROFILE_SAMPLES_MAX - 1u) ? (uint32_t)cf : RIDGE_PROFILE_SAMPLES_MAX - 1u) : 0u;
-    uint32_t k = pf->lut[c];
-    for (uint32_t s = 0; s < n && k > 0u && pf->y[k] > y; s++) k--;        // rounding of the cell
-    for (uint32_t s = 0; s < n && k + 2u < n && pf->y[k + 1u] <= y; s++) k++; // y[k] <= y < y[k + 1]
-    return k;
-}
+uint32_t fit_profile_segment(const fit_profile *pf, float y) { return profile_segment(pf, y); }
 
 // Height of the profile polyline *pf at y (flat continuation beyond its ends): the profile is a graph
 // over y, so a point lies above it (outside the ridge) exactly when its z exceeds this.
@@ -724,7 +907,7 @@ float fit_profile_height_at(const fit_profile *pf, float y) {
     if (n < 2u) return 0.0f;
     if (y <= pf->y[0]) return pf->z[0];
     if (y >= pf->y[n - 1u]) return pf->z[n - 1u];
-    uint32_t k = fit_profile_segment(pf, y);
+    uint32_t k = profile_segment(pf, y);
     float ey = pf->ey[k];
     return ey > 0.0f ? pf->z[k] + (y - pf->y[k]) / ey * pf->ez[k] : pf->z[k];
 }
@@ -741,10 +924,7 @@ core_err fit_footprint_residual_stats(fit_state *st, const float v[FIT_PARAMS_MA
     const bins *b = st->scan;
     footprint_frame f;
     footprint_frame_of(v, &f);
-    // Neighbours in the list's own sampling: the subset's and the list's strides through the scan apart.
-    float gap = FIT_NEIGHBOUR_GAP * st->spacing * (float)(b->n / (st->sub_n ? st->sub_n : 1u) + 1u) *
-                (float)(st->sub_n / (st->fp_n ? st->fp_n : 1u) > 1u ? 2u : 1u);
-    const float cap = st->ls_cap, near2 = gap * gap;
+    const float cap = st->ls_cap, near2 = neighbour_gap2(st, 1u);
     float ss = 0.0f, s_pp = 0.0f, s_00 = 0.0f, s_11 = 0.0f, r_prev = 0.0f, l_prev[2] = {0.0f, 0.0f};
     uint32_t n = 0, pairs = 0, i_prev = UINT32_MAX;
     for (uint32_t j = 0; j < st->fp_n; j++) {
@@ -753,12 +933,13 @@ core_err fit_footprint_residual_stats(fit_state *st, const float v[FIT_PARAMS_MA
         bool used = footprint_local(&f, &ps, b, i, l, &ly, &lz);
         float zl = hs * lz;
         used = used && !(zl > foot_lo && zl < foot_hi && fm_absf(ly) < foot_y);
-        float d = used ? profile_distance(st, ly, lz, cap) : cap;
+        float gy, gz, r = 0.0f, d = cap;
+        if (used && st->ls_eps < 1.0f) r = ls_residual(st, &st->ps, ly, lz, &gy, &gz), d = fm_absf(r);
+        else if (used) d = profile_distance(st, ly, lz, cap), r = lz >= fit_profile_height_at(&st->ps, ly) ? d : -d;
         if (!(d < cap)) { // not in the least squares (or capped: an outlier): breaks the chain of neighbours
             i_prev = UINT32_MAX;
             continue;
         }
-        float r = lz >= fit_profile_height_at(&st->ps, ly) ? d : -d;
         ss += r * r;
         n++;
         // In-plane distance only: a 3D one would prefer pairs of similar noise (similar heights).
@@ -773,6 +954,16 @@ core_err fit_footprint_residual_stats(fit_state *st, const float v[FIT_PARAMS_MA
     }
     out->n = n, out->ss = ss, out->pairs = pairs;
     out->rho = s_00 > 0.0f && s_11 > 0.0f ? s_pp / fm_sqrtf(s_00 * s_11) : 0.0f;
+    return CORE_OK;
+}
+
+core_err fit_footprint_noise_shape(fit_state *st, const float v[FIT_PARAMS_MAX]) {
+    st->ls_eps = 1.0f;
+    pose ps;
+    if (!feasible(st, v, &ps)) return CORE_OK;
+    if (!footprint_covers(st, &ps, v)) footprint_gather(st, &ps, v);
+    profile_scale(st, v[FIT_H], v[FIT_W], v[FIT_S]);
+    noise_shape(st, &ps, v);
     return CORE_OK;
 }
 

@@ -13,6 +13,7 @@
 // few tolerances. LM never calls the pattern search, nor the other way round. Bounds are kept by clamping.
 #include "fit_internal.h" // fit_lm_start, fit_lm_iterate, fit_footprint_normal_eq
 #include "fmath.h"        // fm_absf, fm_clampf, fm_maxf, fm_minf, fm_sqrtf
+#include "ridge.h"        // ridge_a_over_w_min
 
 // Normal-equation passes per stage (a stage normally converges in 3-6).
 #define FIT_LM_PASSES_MAX 24u
@@ -83,6 +84,16 @@ static bool damped_solve(const float *A, const float *b, uint32_t n, float lambd
     return true;
 }
 
+// Takes the fullness out of the stored equations: its row and column zeroed (it gets x = 0).
+static void hold_fullness(fit_minimiser *mn) {
+    const uint32_t np = mn->lm_np;
+    for (uint32_t k = 0; k < np; k++) {
+        if (mn->lm_idx[k] != FIT_S) continue;
+        for (uint32_t c = 0; c < np; c++) mn->lm_A[k * np + c] = 0.0f, mn->lm_A[c * np + k] = 0.0f;
+        mn->lm_b[k] = 0.0f;
+    }
+}
+
 // One evaluation; its outcome (FIT_LM_GO_ON, FIT_LM_CONVERGED or FIT_LM_HAND_OVER) in *out.
 static core_err lm_iterate(fit_state *st, fit_lm_outcome *out) {
     fit_minimiser *mn = &st->mn;
@@ -108,14 +119,12 @@ static core_err lm_iterate(fit_state *st, fit_lm_outcome *out) {
     float x[FIT_PARAMS_MAX];
     // Fullness held at a bound it presses against (the bead's 1, the long tail's -1) leaves the
     // system: a clamped step would no longer be the solution for the others, and every trial would
-    // fail. Its row and column are zeroed in the stored equations (it gets x = 0).
+    // fail.
     for (uint32_t k = 0; k < np; k++) {
         uint32_t p = mn->lm_idx[k];
         if (p != FIT_S) continue;
         bool pressing = (mn->v[p] <= mn->lo[p] && mn->lm_b[k] > 0.0f) || (mn->v[p] >= mn->hi[p] && mn->lm_b[k] < 0.0f);
-        if (!pressing) continue;
-        for (uint32_t c = 0; c < np; c++) mn->lm_A[k * np + c] = 0.0f, mn->lm_A[c * np + k] = 0.0f;
-        mn->lm_b[k] = 0.0f;
+        if (pressing) hold_fullness(mn);
     }
     // A singular system at this damping: damp harder (no evaluation spent; bounded by LAMBDA_MAX).
     for (uint32_t tries = 0; !damped_solve(mn->lm_A, mn->lm_b, np, mn->lm_lambda, x); tries++) {
@@ -133,6 +142,25 @@ static core_err lm_iterate(fit_state *st, fit_lm_outcome *out) {
         float dv = fm_absf(trial[p] - mn->v[p]);
         small &= dv < mn->tol[p];
         moved |= trial[p] != mn->v[p];
+    }
+    // The template's total width a (no stage's LM frees it) bounds w and the fullness jointly: a >=
+    // ridge_a_over_w_min(s) w (ridge.h). A step past that bound is infeasible at every damping along
+    // the same direction, so damping alone shrank every parameter's step to nothing (coverage/14 of
+    // the corpus: eight passes at lambda up to 2e3, then a pattern search of 170 evaluations doing LM's
+    // work). The trial keeps the fullness where it is instead, and w too when it would still cross the
+    // bound (v satisfies it), and moves the others. Only such trials change: corpus seed 2026,
+    // coverage/14 480 -> 306 evaluations, 9 more cases 1-9 fewer, every verdict as before.
+    if (trial[FIT_A] < ridge_a_over_w_min(trial[FIT_S]) * trial[FIT_W]) {
+        small = true;
+        moved = false;
+        trial[FIT_S] = mn->v[FIT_S];
+        float amin = ridge_a_over_w_min(trial[FIT_S]);
+        if (trial[FIT_A] < amin * trial[FIT_W]) trial[FIT_W] = mn->v[FIT_W];
+        for (uint32_t k = 0; k < np; k++) {
+            uint32_t p = mn->lm_idx[k];
+            small &= fm_absf(trial[p] - mn->v[p]) < mn->tol[p];
+            moved |= trial[p] != mn->v[p];
+        }
     }
     if (!moved) return *out = polish(st), CORE_OK; // pinned at the bounds
     float c, M;
@@ -157,6 +185,7 @@ static core_err lm_iterate(fit_state *st, fit_lm_outcome *out) {
     // the next pass has it again.
     if (!(c < FIT_COST_INFEASIBLE) && !mn->lm_hold_s && (mn->free_mask & FIT_BIT(FIT_S))) {
         mn->lm_hold_s = true;
+        hold_fullness(mn); // and the others' step solved without it: the one that moved it is not theirs
         return *out = FIT_LM_GO_ON, CORE_OK;
     }
     mn->lm_lambda *= FIT_LM_LAMBDA_UP;
