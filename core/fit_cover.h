@@ -39,7 +39,8 @@ _Static_assert(FIT_COVER_POINTS <= TEMPLATE_POINTS_MAX, "cover probes use the te
 float fit_cover_cost(fit_state *st, const pose *ps, const float v[FIT_PARAMS_MAX], bool first);
 
 // Derivatives of the probe's profile height with respect to h, w and fullness: the profiles at
-// h + dh, w + dw, and (s + ds, s) by the direct sampler; NULL for a parameter not needed.
+// h + dh, w + dw, and (s + ds, s - ds) by the direct sampler (ds: their distance, the central
+// difference of core/fit_cost.c); NULL for a parameter not needed.
 typedef struct fit_cover_diff {
     const fit_profile *dh_prof, *dw_prof, *ds_prof, *s0_prof;
     float dh, dw, ds;
