@@ -41,6 +41,11 @@
 //   w -0.20 %), rms 1.0e-3 h; rows at other phases read up to 0.32 %: the 12-point family cannot take a
 //   semicircle's vertical foot (the table that reads the dense scan exactly reads w -0.9 % with a row
 //   on the foot), so the bead stays outside the 0.1 % (tests/test_profile_bias.c).
+//   No member is fuller than this end: a trapezoid's flat top and straight flanks are outside the
+//   family (at 90 % of h the end's half width is 0.25 FWHM, a 66 deg trapezoid's 0.40), its fullness
+//   runs to 1 and the fit's w sits in a flat valley there (corpus bases/12: w_sigma 0.59 mm, w +26 %;
+//   started from the 11-point family's result it stays at +14 % with a higher rms). Over seed 2026's
+//   54 trapezoids the median |dh| is 6.3 %, |dw| 4.1 % (the 11-point family: 6.8 %, 3.9 %).
 // - The middle controls are the straight lines' means (the paths are straight from the default to each
 //   end): a table between two tables that keep their y in order keeps them in order too.
 #define PROFILE_BUMP_N 5u
