@@ -22,8 +22,10 @@ core_err base_pca_frame(fit_state *st, bool use_keep) {
         uint32_t i = st->sub_idx[j];
         float d[3] = {b->x[i] - c[0], b->y[i] - c[1], b->z[i] - c[2]};
         for (uint32_t r = 0; r < 3u; r++)
-            for (uint32_t q = 0; q < 3u; q++) C[r * 3u + q] += d[r] * d[q];
+            for (uint32_t q = r; q < 3u; q++) C[r * 3u + q] += d[r] * d[q];
     }
+    // d[r] d[q] and d[q] d[r] are the same product (and so the same sums): the lower half mirrors.
+    C[3] = C[1], C[6] = C[2], C[7] = C[5];
     for (uint32_t k = 0; k < 9u; k++) C[k] /= (float)cnt;
     float val[3], V[9];
     core_err e = geom_eigen_sym3(C, val, V);
@@ -55,6 +57,10 @@ void base_project_subset(fit_state *st) {
         st->sub_h[j] = vec3_dot(d, st->plane_n);
     }
 }
+
+// Points of a block: the loops over points that vectorise run over blocks of this fixed count (the
+// vectoriser takes a fixed count whole, without a remainder loop), the remainder one by one.
+#define FIT_INIT_BLOCK 16u
 
 // Deterministic pseudo-random index in [0, n) (a 32-bit LCG: the same scan gives the same plane).
 static uint32_t lcg_next(uint32_t *state, uint32_t n) {
@@ -96,24 +102,59 @@ static bool trial_plane(const fit_state *st, uint32_t *seed, float p0[3], float 
     return vec3_dot(nn, nn) > min_area2 && vec3_normalise(nn);
 }
 
-// The FIT_LQS_QUANTILE quantile of the squared heights above the plane (p0, nn) of every stride-th
-// subset point (wx as scratch), or `bound` itself when that quantile is not below it. The callers
-// keep only a quantile below their best so far: counting the squares below it tells, and most trials
-// then need no selection (the quantile, index kth, is below bound exactly when more than kth are).
-static float quantile_of_squares(fit_state *st, const float p0[3], const float nn[3], uint32_t stride, float bound) {
+// The trial planes' points: every stride-th subset point, copied contiguous (x in wy, y in wz, z in wx:
+// initialisation scratch) so the scoring reads them in blocks; their count, FIT_LMEDS_POINTS at most
+// (stride = ceil(sub_n / FIT_LMEDS_POINTS)). The squares of a trial go to scratch.
+_Static_assert(FIT_LMEDS_POINTS <= FIT_WORK_POINTS_MAX && FIT_LMEDS_POINTS <= TEMPLATE_POINTS_MAX,
+               "the trial planes' points and their squares fit the scratch arrays");
+static uint32_t lqs_points(fit_state *st) {
     const bins *b = st->scan;
-    float *r2 = st->wx; // scratch (no template during the initialisation)
-    uint32_t k = 0, below = 0;
-    for (uint32_t j = 0; j < st->sub_n; j += stride) {
+    uint32_t stride = (st->sub_n + FIT_LMEDS_POINTS - 1u) / FIT_LMEDS_POINTS, n = 0;
+    for (uint32_t j = 0; j < st->sub_n; j += stride, n++) {
         uint32_t i = st->sub_idx[j];
-        float q[3] = {b->x[i] - p0[0], b->y[i] - p0[1], b->z[i] - p0[2]};
-        float d = vec3_dot(q, nn);
-        r2[k++] = d * d;
-        below += d * d < bound ? 1u : 0u;
+        st->wy[n] = b->x[i], st->wz[n] = b->y[i], st->wx[n] = b->z[i];
     }
-    uint32_t kth = (uint32_t)(FIT_LQS_QUANTILE * (float)k);
+    return n;
+}
+
+// The squared height above the plane (p0, nn) of trial point j (lqs_points).
+static float trial_square(const fit_state *st, uint32_t j, const float p0[3], const float nn[3]) {
+    float q[3] = {st->wy[j] - p0[0], st->wz[j] - p0[1], st->wx[j] - p0[2]};
+    float d = vec3_dot(q, nn);
+    return d * d;
+}
+
+// The squares of FIT_INIT_BLOCK trial points (coordinates x, y, z) above the plane (p, n) into r2, and
+// how many are below bound: a fixed count over arrays that do not overlap, which the vectoriser takes
+// whole (the operations of trial_square per point, in its order: the same bits).
+static uint32_t block_below(const float *restrict x, const float *restrict y, const float *restrict z,
+                            float *restrict r2, const float p[3], const float n[3], float bound) {
+    const float p0 = p[0], p1 = p[1], p2 = p[2], n0 = n[0], n1 = n[1], n2 = n[2];
+    uint32_t below = 0;
+    for (uint32_t i = 0; i < FIT_INIT_BLOCK; i++) {
+        float d = (x[i] - p0) * n0 + (y[i] - p1) * n1 + (z[i] - p2) * n2;
+        r2[i] = d * d;
+        below += r2[i] < bound ? 1u : 0u;
+    }
+    return below;
+}
+
+// The FIT_LQS_QUANTILE quantile of the squared heights above the plane (p0, nn) of the n trial points
+// (lqs_points), or `bound` itself when that quantile is not below it. The callers keep only a
+// quantile below their best so far: counting the squares below it tells (the quantile, index kth, is
+// below bound exactly when more than kth are), and the count stops as soon as the points left could
+// not make it more (most trials), so only a trial below bound selects. The count goes by blocks.
+static float quantile_of_squares(fit_state *st, uint32_t n, const float p0[3], const float nn[3], float bound) {
+    uint32_t kth = (uint32_t)(FIT_LQS_QUANTILE * (float)n), below = 0, j = 0;
+    for (; j + FIT_INIT_BLOCK <= n && below + (n - j) > kth; j += FIT_INIT_BLOCK)
+        below += block_below(st->wy + j, st->wz + j, st->wx + j, st->scratch + j, p0, nn, bound);
+    if (below + (n - j) <= kth) return bound;
+    for (; j < n; j++) {
+        st->scratch[j] = trial_square(st, j, p0, nn);
+        below += st->scratch[j] < bound ? 1u : 0u;
+    }
     if (below <= kth) return bound;
-    return select_nth(r2, k, kth);
+    return select_nth(st->scratch, n, kth);
 }
 
 // The frame of the plane with unit normal n at offset off (n . p = off): plane_u made orthogonal to n,
@@ -139,11 +180,11 @@ void base_lqs_start(fit_lqs *s) {
 }
 
 void base_lqs_trials(fit_state *st, fit_lqs *s, uint32_t trials) {
-    uint32_t stride = (st->sub_n + FIT_LMEDS_POINTS - 1u) / FIT_LMEDS_POINTS;
+    uint32_t n = lqs_points(st);
     for (uint32_t t = 0; t < trials; t++) {
         float p0[3], nn[3];
         if (!trial_plane(st, &s->seed, p0, nn)) continue;
-        float q = quantile_of_squares(st, p0, nn, stride, s->best);
+        float q = quantile_of_squares(st, n, p0, nn, s->best);
         if (!(q < s->best)) continue;
         s->best = q;
         for (uint32_t k = 0; k < 3u; k++) s->best_n[k] = nn[k], s->best_p[k] = p0[k];
@@ -186,10 +227,10 @@ static core_err refit_plane(fit_state *st, float off, float *sig) {
 // Trial offsets of the plane with a given normal (heights of deterministic pseudo-random points).
 #define FIT_OFFSET_TRIALS 64u
 
-// The offset (n . p) of the plane with unit normal n whose every-stride-th subset points' heights
-// have the smallest FIT_LQS_QUANTILE quantile of squares, through one of FIT_OFFSET_TRIALS points; that
-// quantile returned, the offset in *off.
-static float best_offset(fit_state *st, const float n[3], uint32_t stride, float *off) {
+// The offset (n . p) of the plane with unit normal n whose trial points' (lqs_points, np of them)
+// heights have the smallest FIT_LQS_QUANTILE quantile of squares, through one of FIT_OFFSET_TRIALS
+// subset points; that quantile returned, the offset in *off.
+static float best_offset(fit_state *st, const float n[3], uint32_t np, float *off) {
     const bins *b = st->scan;
     float best = FIT_COST_INFEASIBLE;
     uint32_t seed = 0x9E3779B9u;
@@ -197,7 +238,7 @@ static float best_offset(fit_state *st, const float n[3], uint32_t stride, float
     for (uint32_t t = 0; t < FIT_OFFSET_TRIALS; t++) {
         uint32_t i = st->sub_idx[lcg_next(&seed, st->sub_n)];
         float p0[3] = {b->x[i], b->y[i], b->z[i]};
-        float q = quantile_of_squares(st, p0, n, stride, best);
+        float q = quantile_of_squares(st, np, p0, n, best);
         if (q < best) best = q, *off = vec3_dot(p0, n);
     }
     return best;
@@ -226,10 +267,10 @@ core_err base_plane_refine(fit_state *st, const fit_lqs *s) {
     // The scan's own principal plane competes on the same quantile: random triples seldom fall on
     // both narrow strips of base a tight crop leaves beside its ridge, where the flank's plane may be
     // the densest triple's; the principal plane of a crop centred on its ridge is the base's.
-    uint32_t stride = (st->sub_n + FIT_LMEDS_POINTS - 1u) / FIT_LMEDS_POINTS;
+    uint32_t np = lqs_points(st);
     float found_off, pca_off, found_n[3] = {st->plane_n[0], st->plane_n[1], st->plane_n[2]};
-    float found_q = best_offset(st, found_n, stride, &found_off);
-    float pca_q = best_offset(st, pca_n, stride, &pca_off);
+    float found_q = best_offset(st, found_n, np, &found_off);
+    float pca_q = best_offset(st, pca_n, np, &pca_off);
     if (pca_q < found_q) {
         frame_from_normal(st, pca_n, pca_off);
         base_project_subset(st);
@@ -240,18 +281,22 @@ core_err base_plane_refine(fit_state *st, const fit_lqs *s) {
 }
 
 bool base_fit_quadric(fit_state *st, float q[6]) {
-    float A[6][7];
+    // Each row of the normal equations is padded to 8 columns (the 6 unknowns, the right-hand side,
+    // a 0), so its update is two 4-wide lanes the vectoriser takes whole: per element the same
+    // product (wgt f_r) f_c and the same sum as one at a time, so the same bits.
+    float A[6][8];
     for (uint32_t r = 0; r < 6u; r++)
-        for (uint32_t c = 0; c < 7u; c++) A[r][c] = 0.0f;
+        for (uint32_t c = 0; c < 8u; c++) A[r][c] = 0.0f;
     float s = 1.0f / fm_maxf(st->extent, 1e-30f); // normalise u, v for conditioning
     for (uint32_t j = 0; j < st->sub_n; j++) {
         float wgt = st->sub_c[j];
         if (!(wgt > 0.0f)) continue;
         float u = st->sub_u[j] * s, v = st->sub_v[j] * s;
-        float f[6] = {1.0f, u, v, u * u, u * v, v * v};
+        const float f[8] = {1.0f, u, v, u * u, u * v, v * v, st->sub_h[j], 0.0f};
+#pragma GCC unroll 6
         for (uint32_t r = 0; r < 6u; r++) {
-            for (uint32_t c = 0; c < 6u; c++) A[r][c] += wgt * f[r] * f[c];
-            A[r][6] += wgt * f[r] * st->sub_h[j];
+            float wf = wgt * f[r];
+            for (uint32_t c = 0; c < 8u; c++) A[r][c] += wf * f[c];
         }
     }
     for (uint32_t c = 0; c < 6u; c++) {
@@ -387,29 +432,69 @@ float base_robust_sigma(fit_state *st, float *median_out) {
 #define FIT_QUADRIC_POINTS_MIN 32u
 #define FIT_WIDEN_MAX 24u
 
-// Robust sigma of the residuals to q over the points with weight > 0 in mask (wx as scratch), floored
-// (float rounding of noise-free data; rounding of quantised heights).
-static float residual_sigma(fit_state *st, const float q[6], const float *mask) {
-    float *tmp = st->wx;
-    uint32_t k = 0;
-    for (uint32_t j = 0; j < st->sub_n; j++)
-        if (mask[j] > 0.0f) tmp[k++] = fm_absf(st->sub_h[j] - base_quad_at(q, st->sub_u[j], st->sub_v[j]));
+// FIT_INIT_BLOCK residuals h - q(u, v) into res, over arrays that do not overlap: the vectoriser takes
+// the block whole (per point the operations of base_quad_at in its order: the same bits).
+static void block_residuals(const float *restrict u, const float *restrict v, const float *restrict h,
+                            float *restrict res, const float q[6]) {
+    const float q0 = q[0], q1 = q[1], q2 = q[2], q3 = q[3], q4 = q[4], q5 = q[5];
+    for (uint32_t i = 0; i < FIT_INIT_BLOCK; i++)
+        res[i] = h[i] - (q0 + q1 * u[i] + q2 * v[i] + q3 * u[i] * u[i] + q4 * u[i] * v[i] + q5 * v[i] * v[i]);
+}
+
+// The subset's residuals to the quadric q, into res (wz: initialisation scratch), by blocks. Each round
+// of the reweighting takes its weights and its scale from one quadric's residuals: computed once per
+// quadric.
+static void residuals(fit_state *st, const float q[6], float *res) {
+    uint32_t j = 0;
+    for (; j + FIT_INIT_BLOCK <= st->sub_n; j += FIT_INIT_BLOCK)
+        block_residuals(st->sub_u + j, st->sub_v + j, st->sub_h + j, res + j, q);
+    for (; j < st->sub_n; j++) res[j] = st->sub_h[j] - base_quad_at(q, st->sub_u[j], st->sub_v[j]);
+}
+
+void base_heights_above(fit_state *st, const float q[6]) {
+    residuals(st, q, st->wz);
+    for (uint32_t j = 0; j < st->sub_n; j++) st->sub_h[j] = st->wz[j];
+}
+
+// Robust sigma (1.4826 MAD about 0: residuals of a fitted surface have a median near 0) of the k
+// absolute residuals in wx, floored (float rounding of noise-free data; rounding of quantised heights).
+static float abs_residual_sigma(fit_state *st, uint32_t k) {
     if (k == 0u) return 0.0f;
-    float mad = select_nth(tmp, k, k / 2u); // residuals of a fitted surface have a median near 0
+    float mad = select_nth(st->wx, k, k / 2u);
     return fm_maxf(fm_maxf(1.4826f * mad, 1e-5f * st->extent), st->z_quant * FIT_INV_SQRT12);
 }
 
-// Tukey's biweight of the residuals to q at scale sg, times the prior mask, into sub_c; the count kept.
-static uint32_t biweights(fit_state *st, const float q[6], float sg, const float *mask) {
+// Robust sigma of the residuals res over the points with weight > 0 in mask (wx as scratch).
+static float residual_sigma(fit_state *st, const float *res, const float *mask) {
+    uint32_t k = 0;
+    for (uint32_t j = 0; j < st->sub_n; j++)
+        if (mask[j] > 0.0f) st->wx[k++] = fm_absf(res[j]);
+    return abs_residual_sigma(st, k);
+}
+
+// Tukey's biweight of the residuals res at scale sg, times the prior mask, into sub_c; the count kept.
+static uint32_t biweights(fit_state *st, const float *res, float sg, const float *mask) {
     float inv = 1.0f / (FIT_TUKEY_C * sg);
     uint32_t kept = 0;
     for (uint32_t j = 0; j < st->sub_n; j++) {
-        float r = (st->sub_h[j] - base_quad_at(q, st->sub_u[j], st->sub_v[j])) * inv;
+        float r = res[j] * inv;
         float t = 1.0f - r * r;
         st->sub_c[j] = mask[j] > 0.0f && t > 0.0f ? t * t : 0.0f;
         kept += st->sub_c[j] > 0.0f ? 1u : 0u;
     }
     return kept;
+}
+
+// residual_sigma over the points the biweights at scale sg keep (those biweights would give sub_c > 0:
+// masked, 1 - r^2 > 0; the weights themselves are not needed).
+static float kept_residual_sigma(fit_state *st, const float *res, float sg, const float *mask) {
+    float inv = 1.0f / (FIT_TUKEY_C * sg);
+    uint32_t k = 0;
+    for (uint32_t j = 0; j < st->sub_n; j++) {
+        float r = res[j] * inv, t = 1.0f - r * r;
+        if (mask[j] > 0.0f && t > 0.0f) st->wx[k++] = fm_absf(res[j]);
+    }
+    return abs_residual_sigma(st, k);
 }
 
 // A second start, at the robust scale of every masked point's residual to the start surface, when that
@@ -420,16 +505,17 @@ static uint32_t biweights(fit_state *st, const float q[6], float sg, const float
 #define FIT_IRLS_WIDE_ITERS 32u
 
 // The reweighting from q at scale *sg over the points of mask, FIT_IRLS_ITERS rounds at most: q and
-// *sg updated to the last fit. False when no quadric could be fitted.
-static bool reweight(fit_state *st, float q[6], float *sg, const float *mask) {
+// *sg updated to the last fit. False when no quadric could be fitted. res holds q's residuals at entry
+// and the last fit's at exit.
+static bool reweight(fit_state *st, float q[6], float *sg, const float *mask, float *res) {
     bool fitted = false;
     for (uint32_t it = 0; it < FIT_IRLS_ITERS; it++) {
         float qn[6];
-        if (biweights(st, q, *sg, mask) < FIT_QUADRIC_POINTS_MIN || !base_fit_quadric(st, qn)) break;
+        if (biweights(st, res, *sg, mask) < FIT_QUADRIC_POINTS_MIN || !base_fit_quadric(st, qn)) break;
         for (uint32_t k = 0; k < 6u; k++) q[k] = qn[k];
         fitted = true;
-        (void)biweights(st, q, *sg, mask);
-        float sn = residual_sigma(st, q, st->sub_c);
+        residuals(st, q, res);
+        float sn = kept_residual_sigma(st, res, *sg, mask);
         bool settled = sn > 0.95f * *sg && sn < 1.05f * *sg;
         *sg = sn;
         if (settled) break;
@@ -439,15 +525,33 @@ static bool reweight(fit_state *st, float q[6], float *sg, const float *mask) {
 
 // Graduated scale: weighted fits from q at scale *s, the scale shrinking by FIT_ANNEAL a round down to
 // s_min, then the reweighting from there (the robust sigma alone settles with a ridge inside the
-// weights when it starts wide). False when a round could not fit a quadric.
-static bool reweight_graduated(fit_state *st, float q[6], float *s, float s_min, const float *mask) {
+// weights when it starts wide). False when a round could not fit a quadric. res holds q's residuals
+// at entry, the last fit's at exit.
+static bool reweight_graduated(fit_state *st, float q[6], float *s, float s_min, const float *mask, float *res) {
     for (uint32_t it = 0; it < FIT_IRLS_WIDE_ITERS && *s > s_min; it++) {
         float qn[6];
-        if (biweights(st, q, *s, mask) < FIT_QUADRIC_POINTS_MIN || !base_fit_quadric(st, qn)) return false;
+        if (biweights(st, res, *s, mask) < FIT_QUADRIC_POINTS_MIN || !base_fit_quadric(st, qn)) return false;
         for (uint32_t k = 0; k < 6u; k++) q[k] = qn[k];
+        residuals(st, q, res);
         *s = fm_maxf(s_min, FIT_ANNEAL * *s);
     }
-    return reweight(st, q, s, mask);
+    return reweight(st, q, s, mask, res);
+}
+
+// The scale sg doubled until `want` masked points keep a biweight (FIT_WIDEN_MAX times at most): a
+// point keeps one at 2^w sg exactly when its square (res / (FIT_TUKEY_C sg))^2 is below 4^w (powers of
+// two scale the quotient and its square exactly), so the want-th smallest square tells w at once
+// (wx as scratch).
+static float widened_scale(fit_state *st, const float *res, float sg, const float *mask, uint32_t want) {
+    float *r2 = st->wx, inv = 1.0f / (FIT_TUKEY_C * sg);
+    uint32_t k = 0;
+    for (uint32_t j = 0; j < st->sub_n; j++) {
+        float r = res[j] * inv;
+        if (mask[j] > 0.0f) r2[k++] = r * r;
+    }
+    float m = k >= want ? select_nth(r2, k, want - 1u) : FIT_COST_INFEASIBLE, lim = 1.0f;
+    for (uint32_t w = 0; w < FIT_WIDEN_MAX && !(m < lim); w++) sg *= 2.0f, lim *= 4.0f;
+    return sg;
 }
 
 // The masked points within band of the quadric q.
@@ -460,6 +564,7 @@ static uint32_t within(const fit_state *st, const float q[6], float band, const 
 
 bool base_quadric_robust(fit_state *st, float q[6], float *sigma) {
     float *mask = st->wy; // the prior mask, kept while sub_c holds the weights
+    float *res = st->wz;  // the residuals to the current quadric
     for (uint32_t j = 0; j < st->sub_n; j++) mask[j] = st->sub_c[j] > 0.0f ? 1.0f : 0.0f;
     float sg = fm_maxf(*sigma, fm_maxf(1e-5f * st->extent, st->z_quant * FIT_INV_SQRT12));
     // A start scale too tight for this mask (the previous fit leaned on points now left out) keeps too
@@ -467,26 +572,36 @@ bool base_quadric_robust(fit_state *st, float q[6], float *sigma) {
     uint32_t prior = 0;
     for (uint32_t j = 0; j < st->sub_n; j++) prior += mask[j] > 0.0f ? 1u : 0u;
     uint32_t want = prior / 4u > FIT_QUADRIC_POINTS_MIN ? prior / 4u : FIT_QUADRIC_POINTS_MIN;
-    for (uint32_t w = 0; w < FIT_WIDEN_MAX && biweights(st, q, sg, mask) < want; w++) sg *= 2.0f;
-    float q_wide[6], s_wide = residual_sigma(st, q, mask);
+    residuals(st, q, res);
+    sg = widened_scale(st, res, sg, mask, want);
+    float q_wide[6], s_wide = residual_sigma(st, res, mask);
     for (uint32_t k = 0; k < 6u; k++) q_wide[k] = q[k];
     bool wide = s_wide > FIT_WIDE_START * sg;
     float s_start = sg;
-    bool fitted = reweight(st, q, &sg, mask);
+    bool fitted = reweight(st, q, &sg, mask, res);
     // The robust plane's scale is that of the flattest quarter of the scan: on a curved base whose sag
     // exceeds the ridge the rest of the base lies beyond every weight and the reweighting stays on that
     // quarter. Started from the scale of all the residuals it takes the whole base and narrows to its
     // inliers; the start that ends with more points within a few sigmas of its surface stays (across a
     // step's two levels the wide one ends between them, with fewer).
-    if (wide && reweight_graduated(st, q_wide, &s_wide, s_start, mask)) {
-        float band = FIT_LMEDS_K * fm_minf(sg, s_wide);
-        if (!fitted || within(st, q_wide, band, mask) > within(st, q, band, mask)) {
-            for (uint32_t k = 0; k < 6u; k++) q[k] = q_wide[k];
-            sg = s_wide;
-            fitted = true;
+    bool q_res = true; // res holds q's residuals
+    if (wide) {
+        residuals(st, q_wide, res);
+        q_res = false;
+        if (reweight_graduated(st, q_wide, &s_wide, s_start, mask, res)) {
+            float band = FIT_LMEDS_K * fm_minf(sg, s_wide);
+            if (!fitted || within(st, q_wide, band, mask) > within(st, q, band, mask)) {
+                for (uint32_t k = 0; k < 6u; k++) q[k] = q_wide[k];
+                sg = s_wide;
+                fitted = true;
+                q_res = true;
+            }
         }
     }
-    if (fitted) (void)biweights(st, q, sg, mask); // the weights of the surface kept
+    if (fitted) { // the weights of the surface kept
+        if (!q_res) residuals(st, q, res);
+        (void)biweights(st, res, sg, mask);
+    }
     *sigma = sg;
     return fitted;
 }

@@ -1,9 +1,11 @@
 // One corpus case through the fit: in memory exactly as sim/cli/cmd_fit.c drives the core (the same
 // option parser, config, bins and slices), or through a file and the `ridgefit fit --json` binary
 // itself, so the host reader (units, big files) is on the path too.
+#include <stdbool.h>                // bool
+#include <stddef.h>                 // offsetof
 #include <stdio.h>                  // popen, snprintf
 #include <stdlib.h>                 // malloc, free, strtod
-#include <string.h>                 // strstr, strncpy
+#include <string.h>                 // strstr, strncpy, memcmp
 #include <unistd.h>                 // unlink
 #include "core/bins.h"              // bins_build_cloud
 #include "core/cloud.h"             // cloud_append
@@ -28,6 +30,18 @@ static void fail(corpus_fit *out, corpus_status st, const char *why) {
     snprintf(out->why, sizeof out->why, "%s", why);
 }
 
+// Whether two fits of the same points reported the same pose, shape and distances, bit for bit.
+static bool same_floats(const float *a, const float *b, size_t n) { return memcmp(a, b, n * sizeof *a) == 0; }
+_Static_assert(offsetof(fit_result, w_sigma) == offsetof(fit_result, h) + 3u * sizeof(float) &&
+                   offsetof(fit_result, H) == offsetof(fit_result, M) + sizeof(float),
+               "h, w, h_sigma, w_sigma and M, H lie next to each other");
+static bool same_result(const fit_result *a, const fit_result *b) {
+    return a->stop == b->stop && a->evaluations == b->evaluations &&
+           same_floats(&a->h, &b->h, 4) && // h, w, h_sigma, w_sigma
+           same_floats(a->axis_point, b->axis_point, 3) && same_floats(a->normal, b->normal, 3) &&
+           same_floats(&a->M, &b->M, 2); // M, H
+}
+
 // The fit options a user of this scan would give: the probe and ball, and --start when pointing.
 static int options(const synth_corpus_case *c, const synth_truth *t, fit_options *fo) {
     char v[96];
@@ -43,7 +57,7 @@ static int options(const synth_corpus_case *c, const synth_truth *t, fit_options
 }
 
 static void fit_memory(const synth_corpus_case *c, const synth_truth *t, const double *x, const double *y,
-                       const double *z, size_t n, corpus_fit *out) {
+                       const double *z, size_t n, int runs, corpus_fit *out) {
     fit_options fo;
     if (options(c, t, &fo)) return fail(out, CORPUS_ERROR, "corpus: bad fit options");
     cloud_reset(&cf_cloud);
@@ -59,15 +73,26 @@ static void fit_memory(const synth_corpus_case *c, const synth_truth *t, const d
     fit_options_to_config(&fo, &cfg);
     for (int k = 0; k < 3; k++) cfg.origin[k] = cf_cloud.origin[k];
     cfg.now_us = now_us;
-    uint64_t t0 = now_us(NULL);
-    e = fit_begin(&cf_state, &cfg, &b);
-    int st = e;
-    if (e == CORE_OK)
-        do st = fit_step(&cf_state, 256u);
-        while (st == FIT_RUNNING);
-    out->fit_ms = (double)(now_us(NULL) - t0) / 1000.0;
-    fit_result r;
-    fit_get_result(&cf_state, &r);
+    // The fit runs `runs` times on the same bins and its time is the median: one sample per case let
+    // any interruption of a shared machine set the slowest-fit gates. The repeats must agree bit for
+    // bit (the fit keeps no state between fits), so they test reproducibility too.
+    double ms[CORPUS_RUNS_MAX];
+    fit_result r, first = {0};
+    int st = CORE_OK;
+    for (int run = 0; run < runs; run++) {
+        uint64_t t0 = now_us(NULL);
+        e = fit_begin(&cf_state, &cfg, &b);
+        st = e;
+        if (e == CORE_OK)
+            do st = fit_step(&cf_state, 256u);
+            while (st == FIT_RUNNING);
+        ms[run] = (double)(now_us(NULL) - t0) / 1000.0;
+        fit_get_result(&cf_state, &r);
+        if (run == 0) first = r;
+        else if (!same_result(&first, &r))
+            return fail(out, CORPUS_ERROR, "corpus: a repeated fit of the same points gave different numbers");
+    }
+    out->fit_ms = corpus_median(ms, (unsigned)runs);
     if (st == CORE_ERR_NO_RIDGE)
         return fail(out, CORPUS_REFUSED, r.no_ridge_why ? r.no_ridge_why : "nothing stands out of the base surface's noise");
     if (st != CORE_OK) return fail(out, CORPUS_ERROR, core_err_str((core_err)st));
@@ -172,11 +197,11 @@ static void fit_file(const synth_corpus_case *c, const synth_truth *t, const dou
 }
 
 void corpus_fit_case(const synth_corpus_case *c, const synth_truth *t, const double *x, const double *y,
-                     const double *z, size_t n, const char *ridgefit, const char *tmpdir, corpus_fit *out) {
+                     const double *z, size_t n, int runs, const char *ridgefit, const char *tmpdir, corpus_fit *out) {
     memset(out, 0, sizeof *out);
     out->noise = -1.0;
     out->spacing = -1.0;
     out->via_file = c->io != SYNTH_CORPUS_MEMORY || n > CLOUD_POINTS_MAX;
     if (out->via_file) fit_file(c, t, x, y, z, n, ridgefit, tmpdir, out);
-    else fit_memory(c, t, x, y, z, n, out);
+    else fit_memory(c, t, x, y, z, n, runs < 1 ? 1 : runs > CORPUS_RUNS_MAX ? CORPUS_RUNS_MAX : runs, out);
 }
