@@ -59,7 +59,7 @@ typedef enum fit_param {
     FIT_H, FIT_W, FIT_A,                                 // profile height, width (FWHM), total width
     FIT_C1Y, FIT_C1Z, FIT_C3Y, FIT_C3Z,                  // trajectory bend
     FIT_LEN,                                             // template length along the ridge
-    FIT_S,                                               // profile fullness (ridge_shape.s): -1 gaussian-like, 0 cosine-like, 1 bead
+    FIT_S,                                               // profile fullness (ridge_shape.s): -1 gaussian-like, 0 cosine-like, 1 bead, 2 trapezoid
     FIT_K,                                               // base curvature across the ridge (ridge_shape.k, 1/mm)
     FIT_PARAM_COUNT
 } fit_param;

@@ -18,8 +18,9 @@
 #include "err.h"    // core_err
 
 // The default profile's bump (s >= 0) reaches z = 0 (with zero slope and curvature) at |y| = 1.011 w,
-// and its outermost bump control point sits at 1.037 w; a must leave flat base on both sides of that,
-// so a >= RIDGE_A_OVER_W_MIN * w (flat wings at least 0.21 w wide), else CORE_ERR_ARG. The long-tailed
+// and its outermost bump control point sits at 1.037 w (the flat end's, s = RIDGE_S_MAX, at 1.103 w);
+// a must leave flat base on both sides of that, so a >= RIDGE_A_OVER_W_MIN * w (flat wings at least
+// 0.21 w wide, 0.15 w at the flat end), else CORE_ERR_ARG. The long-tailed
 // end (s < 0) reaches further out: there the least a is ridge_a_over_w_min(s) * w.
 #define RIDGE_A_OVER_W_MIN 2.5f
 // The trajectory tangent may not come closer to the local z axis than this (|T.z| above it):
@@ -29,9 +30,10 @@
 // outermost bump control point out, and the flat wings' least width grows with it.
 float ridge_a_over_w_min(float s);
 // The range of the profile's fullness ridge_shape.s: RIDGE_S_MIN the long-tailed (gaussian-like) end,
-// 0 the default cosine-like bump, RIDGE_S_MAX the semicircle-like bead. The fit's bounds on s are these.
+// 0 the default cosine-like bump, 1 the semicircle-like bead, RIDGE_S_MAX a trapezoid (flat top, straight
+// steep flanks). The fit's bounds on s are these.
 #define RIDGE_S_MIN (-1.0f)
-#define RIDGE_S_MAX 1.0f
+#define RIDGE_S_MAX 2.0f
 // The cross-curvature's largest base slope at the wings' ends: |k| a / 2 at most this, else
 // CORE_ERR_ARG. The curved base is the flat one sheared along the normal (z += k y^2 / 2), which is
 // the true surface to second order in the slope; beyond 1 (45 deg) that stops being a base.
@@ -54,7 +56,8 @@ typedef struct ridge_shape {
                     // the undilated B-spline profile
     float a;        // total width across (mm), >= RIDGE_A_OVER_W_MIN * w
     float s;        // fullness in [RIDGE_S_MIN, RIDGE_S_MAX]: 0 the cosine-like bump (FWHM exactly w),
-                    // 1 a semicircle-like bump (a bead), -1 a gaussian-like long-tailed one; between,
+                    // 1 a semicircle-like bump (a bead), 2 a trapezoid (flat top, flanks 0.2 w wide),
+                    // -1 a gaussian-like long-tailed one; between,
                     // the control points morph along a smooth path and the FWHM is only about w
                     // (ridge_measure gives it). ridge_shape_straight sets 0.
     float c1[3];    // trajectory points in the local frame; c2 is the middle (usually the origin)
@@ -134,7 +137,8 @@ void ridge_profile_controls(float h, float w, float a, float cy[RIDGE_PROFILE_CP
                             float cz[RIDGE_PROFILE_CPS]);
 // The same with fullness s (ridge_shape.s, in [RIDGE_S_MIN, RIDGE_S_MAX]; 0 is exactly
 // ridge_profile_controls): for s > 0 the five bump points on each side move in towards a
-// semicircle-like set and the shoulder rises; for s < 0 they move out towards a gaussian-like
+// semicircle-like set (s = 1) and the shoulder rises, then on along a straight line to a trapezoid
+// (s = RIDGE_S_MAX); for s < 0 they move out towards a gaussian-like
 // long-tailed set and the shoulder falls (each along a quadratic Bezier path in the table). The outer
 // three stay at z = 0 (the curve is exactly flat beyond the bump, whatever a >= ridge_a_over_w_min(s) w:
 // for s >= 0 from |y| = 1.011 w) and the crest pair still makes the crest exactly h.

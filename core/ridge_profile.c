@@ -41,11 +41,10 @@
 //   w -0.20 %), rms 1.0e-3 h; rows at other phases read up to 0.32 %: the 12-point family cannot take a
 //   semicircle's vertical foot (the table that reads the dense scan exactly reads w -0.9 % with a row
 //   on the foot), so the bead stays outside the 0.1 % (tests/test_profile_bias.c).
-//   No member is fuller than this end: a trapezoid's flat top and straight flanks are outside the
-//   family (at 90 % of h the end's half width is 0.25 FWHM, a 66 deg trapezoid's 0.40), its fullness
-//   runs to 1 and the fit's w sits in a flat valley there (corpus bases/12: w_sigma 0.59 mm, w +26 %;
-//   started from the 11-point family's result it stays at +14 % with a higher rms). Over seed 2026's
-//   54 trapezoids the median |dh| is 6.3 %, |dw| 4.1 % (the 11-point family: 6.8 %, 3.9 %).
+//   Past this end the family goes on to PROFILE_FLAT (s = 2, below): without it a trapezoid's flat
+//   top and straight flanks were outside the family (at 90 % of h this end's half width is 0.25 FWHM, a
+//   66 deg trapezoid's 0.40), the fullness ran to its bound 1 and the fit's w sat in a flat valley there
+//   (corpus bases/12: w_sigma 0.59 mm, w +26 %; with the flat end s 1.49, w +14 %, h +3.4 %).
 // - The middle controls are the straight lines' means (the paths are straight from the default to each
 //   end): a table between two tables that keep their y in order keeps them in order too.
 #define PROFILE_BUMP_N 5u
@@ -60,10 +59,23 @@ static const float PROFILE_FULL[PROFILE_TABLE_N] = {0.579186f, 0.578943f, 0.5788
 static const float PROFILE_FULL_MID[PROFILE_TABLE_N] = {0.807955f, 0.807682f, 0.730603f, 0.585369f, 0.213681f, 0.386145f};
 static const float PROFILE_LONG[PROFILE_TABLE_N] = {1.653180f, 1.551974f, 1.369719f, 0.729064f, 0.190645f, 0.057967f};
 static const float PROFILE_LONG_MID[PROFILE_TABLE_N] = {1.344952f, 1.294197f, 1.126019f, 0.679091f, 0.191622f, 0.160307f};
+// PROFILE_FLAT (s = RIDGE_S_MAX = 2), fuller than the bead: a trapezoid of flat top and straight flanks
+// each 0.2 of the FWHM wide (66 deg at h / w 0.45), fillets of 0.1 h at its four corners, as the corpus
+// draws trapezoids (tools/derive_profile_tables.py derive flat, the y then scaled so that the FWHM is
+// w, within 5e-7): the dense trapezoid read within 2e-5 in h and w, rms 8.3e-4 h. Its outermost point
+// at 1.103 w leaves flat wings of 0.147 w at the least a (RIDGE_A_OVER_W_MIN). Held at the default's
+// 1.0367 w instead (h -0.011 %, w +0.054 %, rms 9.8e-4 h) corpus seed 2026's bases/12 read w +15.6 %
+// (> 15 %: inexact; +14.4 % here). Between the bead (s = 1) and it the table runs along the straight
+// line, so the bead end is still a member exactly.
+static const float PROFILE_FLAT[PROFILE_TABLE_N] = {1.103028f, 0.617194f, 0.591173f, 0.408129f, 0.383176f, 1.004280f};
 
 // Entry k of the morphed table at fullness s (s != 0): the quadratic Bezier from the default table
 // through the side's middle control to its end.
 static float profile_morph(float s, uint32_t k) {
+    if (s > 1.0f) { // past the bead: the straight line to the flat end
+        const float t = fm_minf(s - 1.0f, 1.0f);
+        return (1.0f - t) * PROFILE_FULL[k] + t * PROFILE_FLAT[k];
+    }
     const float *mid = s < 0.0f ? PROFILE_LONG_MID : PROFILE_FULL_MID;
     const float *end = s < 0.0f ? PROFILE_LONG : PROFILE_FULL;
     const float t = fm_minf(fm_absf(s), 1.0f), u = 1.0f - t;

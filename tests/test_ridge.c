@@ -21,6 +21,7 @@
 #include "core/bins.h"   // bins_build
 #include "core/dist.h"   // dist_template_to_scan
 #include "tests/check.h" // RUN, CHECK, CHECK_NEAR
+#include "sim/synth/synth.h" // synth_profile_eval (the corpus's trapezoid)
 
 static ridge_template T1, T2; // large: static
 
@@ -701,17 +702,44 @@ static void m_invariant_under_rigid_motion(void) {
     CHECK_NEAR(d1.H, d0.H, 1e-4);
 }
 
+// The fullest member (s = RIDGE_S_MAX) is the corpus's trapezoid with flanks 0.2 of the FWHM wide
+// (h 1.5, w 10/3: 66 deg) and fillets of 0.1 h: every point of the sampled profile within 0.02 h of the
+// trapezoid (nearest of 4001 points on it), FWHM within 0.5 %, measured height within 0.1 % of h.
+static void flat_end_is_trapezoid(void) {
+    const double h = 1.5, w = 10.0 / 3.0, flank = atan(h / (0.2 * w)) * 180.0 / 3.14159265358979;
+    ridge_shape s;
+    ridge_shape_straight(&s, (float)h, (float)w, (float)(3.0 * w), 10.0f);
+    s.s = RIDGE_S_MAX;
+    float hm, wm;
+    CHECK(ridge_measure(&s, &hm, &wm) == CORE_OK);
+    CHECK_NEAR(hm, h, 1e-3 * h); // the middle is exactly h; the flat top's highest point, beside it, 0.07 % above
+    CHECK_NEAR(wm, w, 0.005 * w);
+    CHECK(ridge_sample(&s, 64, &T1) == CORE_OK);
+    double worst = 0.0;
+    for (uint32_t k = 0; k < T1.prof_n; k++) {
+        double best = 1e9;
+        for (int i = 0; i <= 4000; i++) {
+            double y = -1.6 * w + 3.2 * w * i / 4000.0;
+            double dy = T1.prof_y[k] - y, dz = T1.prof_z[k] - synth_profile_eval(SYNTH_PROFILE_TRAPEZOID, h, w, flank, 0.1 * h, y);
+            if (dy * dy + dz * dz < best) best = dy * dy + dz * dz;
+        }
+        if (sqrt(best) > worst) worst = sqrt(best);
+    }
+    printf("  s = %.0f: FWHM %.4f (trapezoid %.4f), worst distance to the trapezoid %.4f h\n", RIDGE_S_MAX, wm, w, worst / h);
+    CHECK(worst < 0.02 * h); // 0.015 h at the foot's fillet
+}
+
 // Fullness s (ridge_shape.s): 0 is the cosine-like bump bit for bit; the outer bump points stay on the
 // base for every s (flat wings); s = 1 is close to a semicircle of radius h (its FWHM sqrt(3) h): every
 // point of the sampled profile within 0.02 h of the circle-on-base, FWHM within 0.5%, crest exactly h;
-// s outside [0, 1] or not finite is refused.
+// s outside [RIDGE_S_MIN, RIDGE_S_MAX] or not finite is refused.
 static void fullness_morph(void) {
     float cy0[RIDGE_PROFILE_CPS], cz0[RIDGE_PROFILE_CPS], cy[RIDGE_PROFILE_CPS], cz[RIDGE_PROFILE_CPS];
     ridge_profile_controls(2.1f, 2.7f, 10.0f, cy0, cz0);
     ridge_profile_controls_full(2.1f, 2.7f, 10.0f, 0.0f, cy, cz);
     CHECK(memcmp(cy0, cy, sizeof cy) == 0 && memcmp(cz0, cz, sizeof cz) == 0);
-    const float ss[] = {-1.0f, -0.5f, -0.1f, 0.25f, 0.5f, 0.75f, 1.0f};
-    for (int i = 0; i < 7; i++) {
+    const float ss[] = {-1.0f, -0.5f, -0.1f, 0.25f, 0.5f, 0.75f, 1.0f, 1.5f, 2.0f};
+    for (int i = 0; i < 9; i++) {
         ridge_profile_controls_full(2.1f, 2.7f, 10.0f, ss[i], cy, cz);
         for (int k = 1; k <= 3; k++) CHECK(cz[k] == 0.0f && cz[RIDGE_PROFILE_CPS - 1 - k] == 0.0f);
         for (unsigned k = 1; k < RIDGE_PROFILE_CPS; k++) CHECK(cy[k] >= cy[k - 1]);
@@ -737,6 +765,8 @@ static void fullness_morph(void) {
     }
     printf("  s = 1: FWHM %.4f (semicircle %.4f), worst distance to the semicircle %.4f h\n", wm, w, worst / h);
     CHECK(worst < 0.02 * h);
+    CHECK(ridge_a_over_w_min(RIDGE_S_MAX) == RIDGE_A_OVER_W_MIN);
+    flat_end_is_trapezoid();
     // The long-tailed end needs wider wings: a at the default's least a is refused there, accepted at
     // ridge_a_over_w_min(s), and the least a grows monotonically towards s = -1.
     s.s = RIDGE_S_MIN;
@@ -748,7 +778,7 @@ static void fullness_morph(void) {
     CHECK(ridge_a_over_w_min(-0.5f) > RIDGE_A_OVER_W_MIN && ridge_a_over_w_min(-1.0f) > ridge_a_over_w_min(-0.5f));
     s.s = RIDGE_S_MIN - 0.01f;
     CHECK(ridge_sample(&s, 64, &T1) == CORE_ERR_ARG);
-    s.s = 1.01f;
+    s.s = RIDGE_S_MAX + 0.01f;
     CHECK(ridge_sample(&s, 64, &T1) == CORE_ERR_ARG);
     s.s = NAN;
     CHECK(ridge_sample(&s, 64, &T1) == CORE_ERR_NAN);

@@ -68,7 +68,35 @@ def target(kind, y):
         return np.exp(-4 * np.log(2) * y * y), 1.0, 1.0
     if kind == 'bead':  # semicircle of radius 1 on the base
         return np.sqrt(np.clip(1 - y * y, 0, None)), 1.0, np.sqrt(3)
+    if kind.startswith('trap'):  # 'trap' or 'trapF': flank width F of the FWHM (default TRAP_FLANK)
+        return trapezoid(y, float(kind[4:]) if len(kind) > 4 else TRAP_FLANK), 1.0, 1.0
     raise ValueError(kind)
+
+
+# The full end's trapezoid (s = RIDGE_S_MAX): flat top, straight flanks each TRAP_FLANK of the FWHM wide
+# (h / (w tan(flank angle)): 66 deg at h / w 0.45), fillets of 0.1 h at all four corners, as
+# sim/synth/synth_profile.c's trap_eval draws the corpus's trapezoids (unit h and FWHM).
+TRAP_FLANK, TRAP_FILLET = 0.2, 0.1
+
+
+def trapezoid(y, flank):
+    k = 1.0 / flank
+    al = np.arctan(k)
+    ca = np.cos(al)
+    tl = TRAP_FILLET * np.tan(0.5 * al)
+    xt, xb = 0.5 - 0.5 * flank, 0.5 + 0.5 * flank
+    x = np.abs(np.asarray(y, float))
+    rf = TRAP_FILLET
+    z = np.zeros_like(x)
+    top = x <= xt - tl
+    z[top] = 1.0
+    m = (x > xt - tl) & (x < xt + tl * ca)
+    z[m] = 1.0 - rf + np.sqrt(np.maximum(0, rf * rf - (x[m] - (xt - tl)) ** 2))
+    m = (x >= xt + tl * ca) & (x <= xb - tl * ca)
+    z[m] = 1.0 - k * (x[m] - xt)
+    m = (x > xb - tl * ca) & (x < xb + tl)
+    z[m] = rf - np.sqrt(np.maximum(0, rf * rf - (x[m] - (xb + tl)) ** 2))
+    return z
 
 
 def signed_distance(y, z, ys, zs):
@@ -174,10 +202,10 @@ def tables_in_source(path=SOURCE):
 def scratch_start(kind, ymax):
     """The rms-best table: the table itself fitted by free least squares to the dense target."""
     x0 = {'cosine': [1.09, 1.03, 0.9, 0.656, 0.196, 0.219], 'gaussian': [1.6, 1.4, 1.25, 0.64, 0.2, 0.12],
-          'bead': [0.58, 0.58, 0.58, 0.54, 0.23, 0.5]}[kind]
+          'bead': [0.58, 0.58, 0.58, 0.54, 0.23, 0.5], 'trap': [0.6, 0.6, 0.6, 0.58, 0.3, 1.0]}[kind]
     ys, zs = dense(kind)
     lo = np.r_[[0.0] * 6, 0.5, -0.2]
-    hi = np.r_[[3.0] * 4, ymax, 1.5, 1.5, 0.2]
+    hi = np.r_[[3.0] * 4, ymax, 2.0, 1.5, 0.2]
 
     def resid(p):
         y, z = curve(table_of(p[:6]), p[6], 1.0, a=6.0)
@@ -188,10 +216,13 @@ def scratch_start(kind, ymax):
     return table_of(r.x[:6])
 
 
+KIND_OF_END = {'default': 'cosine', 'long': 'gaussian', 'full': 'bead', 'flat': 'trap'}
+
+
 def objective(end, ymax):
     """Objective of an end table: the readings at the truth first (h and FWHM errors over 5e-5), the
     rms second, on the dense target (+-1.6 w; the gaussian +-2.0 w, where it is 5e-4 of its crest); the bead end: the worst reading over bead_sets() over 1e-3, plus a tenth of the rms."""
-    kind = {'default': 'cosine', 'long': 'gaussian', 'full': 'bead'}[end]
+    kind = KIND_OF_END[end]
     sets = bead_sets() if end == 'full' else [dense(kind, 2.0 if end == 'long' else 1.6)]
     rms0 = [None]
 
@@ -244,9 +275,10 @@ def check():
 
 
 def derive(end, evals, scratch):
-    ymax = 1.66 if end == 'long' else 9.0
-    kind = {'default': 'cosine', 'long': 'gaussian', 'full': 'bead'}[end]
+    ymax = {'long': 1.66, 'flat': 1.0}.get(end, 9.0)
+    kind = KIND_OF_END[end]
     start = scratch_start(kind, ymax) if scratch else tables_in_source()[end]
+    start[0] = min(start[0], ymax)  # the outermost point barely shapes the foot: kept inside the bound
     f = objective(end, ymax)
     print('start %s  objective %.4g' % (c_table(start), f(increments_of(start))), flush=True)
     r = minimize(f, increments_of(start), method='Nelder-Mead',
@@ -266,7 +298,7 @@ def mids():
 def main(argv):
     if len(argv) >= 1 and argv[0] == 'check':
         check()
-    elif len(argv) >= 2 and argv[0] == 'derive' and argv[1] in ('default', 'long', 'full'):
+    elif len(argv) >= 2 and argv[0] == 'derive' and argv[1] in KIND_OF_END:
         evals = int(argv[argv.index('--evals') + 1]) if '--evals' in argv else 400
         derive(argv[1], evals, '--scratch' in argv)
     elif len(argv) >= 1 and argv[0] == 'mids':
