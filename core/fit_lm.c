@@ -133,9 +133,9 @@ static core_err lm_iterate(fit_state *st, fit_lm_outcome *out) {
     }
     const uint32_t np = mn->lm_np;
     float x[FIT_PARAMS_MAX];
-    // Fullness held at a bound it presses against (the bead's 1, the long tail's -1) leaves the
-    // system: a clamped step would no longer be the solution for the others, and every trial would
-    // fail.
+    // Fullness held at a bound it presses against (the flat end's RIDGE_S_MAX, the long tail's -1)
+    // leaves the system: a clamped step would no longer be the solution for the others, and every
+    // trial would fail.
     for (uint32_t k = 0; k < np; k++) {
         uint32_t p = mn->lm_idx[k];
         if (p != FIT_S) continue;

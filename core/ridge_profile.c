@@ -62,7 +62,8 @@ static const float PROFILE_LONG_MID[PROFILE_TABLE_N] = {1.344952f, 1.294197f, 1.
 // PROFILE_FLAT (s = RIDGE_S_MAX = 2), fuller than the bead: a trapezoid of flat top and straight flanks
 // each 0.2 of the FWHM wide (66 deg at h / w 0.45), fillets of 0.1 h at its four corners, as the corpus
 // draws trapezoids (tools/derive_profile_tables.py derive flat, the y then scaled so that the FWHM is
-// w, within 5e-7): the dense trapezoid read within 2e-5 in h and w, rms 8.3e-4 h. Its outermost point
+// w, within 5e-7): the dense trapezoid read within 2e-5 in h and w, rms 8.3e-4 h (flanks 0.1 w wide at
+// this end: h +0.46 %, w +0.48 %; 0.3 w: h -0.41 %, w -1.86 %, nearer the bead). Its outermost point
 // at 1.103 w leaves flat wings of 0.147 w at the least a (RIDGE_A_OVER_W_MIN). Held at the default's
 // 1.0367 w instead (h -0.011 %, w +0.054 %, rms 9.8e-4 h) corpus seed 2026's bases/12 read w +15.6 %
 // (> 15 %: inexact; +14.4 % here). Between the bead (s = 1) and it the table runs along the straight
@@ -70,7 +71,7 @@ static const float PROFILE_LONG_MID[PROFILE_TABLE_N] = {1.344952f, 1.294197f, 1.
 static const float PROFILE_FLAT[PROFILE_TABLE_N] = {1.103028f, 0.617194f, 0.591173f, 0.408129f, 0.383176f, 1.004280f};
 
 // Entry k of the morphed table at fullness s (s != 0): the quadratic Bezier from the default table
-// through the side's middle control to its end.
+// through the side's middle control to its end; past the bead (s > 1) the straight line on to the flat end.
 static float profile_morph(float s, uint32_t k) {
     if (s > 1.0f) { // past the bead: the straight line to the flat end
         const float t = fm_minf(s - 1.0f, 1.0f);

@@ -13,7 +13,7 @@ height and the FWHM (ridge_measure) of that fitted member against the target's.
 
   check                 the readings of the tables now in core/ridge_profile.c (parsed from the file), on
                         the points the fit's least squares keeps and on every point
-  derive default|long|full [--evals N] [--scratch]
+  derive default|long|full|flat [--evals N] [--scratch]
                         Nelder-Mead on the table (start: the table in the file, or with --scratch the
                         rms-best table of a free least-squares fit); prints the table as C
   mids                  the middle controls of the morph's paths (the straight lines' means)
@@ -195,7 +195,7 @@ def tables_in_source(path=SOURCE):
 
     default = np.r_[grab('PROFILE_Y_OVER_W'),
                     float(re.search(r'#define PROFILE_SHOULDER_OVER_H ([0-9.]+)f', text).group(1))]
-    return {'default': default, 'long': grab('PROFILE_LONG'), 'full': grab('PROFILE_FULL'),
+    return {'default': default, 'long': grab('PROFILE_LONG'), 'full': grab('PROFILE_FULL'), 'flat': grab('PROFILE_FLAT'),
             'full_mid': grab('PROFILE_FULL_MID'), 'long_mid': grab('PROFILE_LONG_MID')}
 
 
@@ -267,6 +267,11 @@ def check():
     print('  default  FWHM / w - 1 = %+.2e' % (measure(t['default'])[1] - 1))
     report('long', t['long'], 'gaussian', [('dense +-1.6 w', dense('gaussian')),
                                           ('dense +-2.0 w', dense('gaussian', 2.0))])
+    report('flat', t['flat'], 'trap', [('dense +-1.6 w', dense('trap'))])
+    for flank in (0.1, 0.3):
+        ys, zs = dense('trap%g' % flank)
+        eh, ew, _ = reading(t['flat'], 'trap%g' % flank, ys, zs)
+        print('  flat     trapezoid flanks %.1f w       h %+.3f %%  w %+.3f %%' % (flank, 100 * eh, 100 * ew))
     labels = ['dense +-1.6 r', 'rows 0.2 r on the foot', 'rows 0.2 r phase 1/2', 'rows 0.13 r on the foot']
     report('full', t['full'], 'bead', list(zip(labels, bead_sets())))
     for side in ('full', 'long'):
@@ -275,6 +280,7 @@ def check():
 
 
 def derive(end, evals, scratch):
+    # flat: the outermost point within 1.0 w before the FWHM scaling (1.103 w after it)
     ymax = {'long': 1.66, 'flat': 1.0}.get(end, 9.0)
     kind = KIND_OF_END[end]
     start = scratch_start(kind, ymax) if scratch else tables_in_source()[end]
@@ -284,7 +290,7 @@ def derive(end, evals, scratch):
     r = minimize(f, increments_of(start), method='Nelder-Mead',
                  options=dict(maxfev=evals, xatol=1e-7, fatol=1e-6))
     t = table_of(r.x)
-    if end == 'default':  # the y scaled so that the FWHM is exactly w
+    if end in ('default', 'flat'):  # the y scaled so that the FWHM is exactly w
         t = np.r_[t[:5] / measure(t)[1], t[5]]
     print('objective %.4g  table %s' % (r.fun, c_table(t)))
 
