@@ -67,7 +67,9 @@ static const float PROFILE_LONG_MID[PROFILE_TABLE_N] = {1.344952f, 1.294197f, 1.
 // at 1.103 w leaves flat wings of 0.147 w at the least a (RIDGE_A_OVER_W_MIN). Held at the default's
 // 1.0367 w instead (h -0.011 %, w +0.054 %, rms 9.8e-4 h) corpus seed 2026's bases/12 read w +15.6 %
 // (> 15 %: inexact; +14.4 % here). Between the bead (s = 1) and it the table runs along the straight
-// line, so the bead end is still a member exactly.
+// line, so the bead end is still a member exactly. What the wider range costs (callgrind fit_begin +
+// fit_step, before the flat end -> with it): corpus seed 2026 coverage/17 158.6 -> 235.5 M, probe/2
+// 114.0 -> 158.9 M, coverage/20 159.0 -> 160.8; seed 7 coverage/14 233.6 -> 233.7, laser/21 130.8 both.
 static const float PROFILE_FLAT[PROFILE_TABLE_N] = {1.103028f, 0.617194f, 0.591173f, 0.408129f, 0.383176f, 1.004280f};
 
 // Entry k of the morphed table at fullness s (s != 0): the quadratic Bezier from the default table
