@@ -14,9 +14,15 @@ void fit_init_limits(fit_state *st) {
     float tol = st->cfg.tol;
     float ha = 0.5f * a, hl = 0.5f * len;
     float hs = fm_maxf(h, 0.05f * sf);
+    // Fullness s's first step is an eighth of its range [RIDGE_S_MIN, RIDGE_S_MAX] (0.375; it was 0.125
+    // before the flat end at s = 2): the coarse h / w stage is the one that places s, and from 0.125
+    // it stopped at 0.41 on a trapezoid of s 1.83 (corpus seed 2026 coverage/17), leaving the final
+    // stage to walk s the rest of the way, 135 evaluations (callgrind fit_begin+fit_step 235.6 M; at
+    // 0.375: 153.3 M). Freeing s in the coarse all-parameter stage instead walked it there: 215-241 M.
     float base[FIT_PARAM_COUNT] = {0.2f * sf, 0.1f * sf, 0.1f * fm_minf(sf, hs), 0.1f * sf / ha,
                                    0.1f * sf / hl, 0.1f * sf / hl, 0.1f * hs, 0.1f * w, 0.05f * a,
-                                   0.05f * sf, 0.05f * sf, 0.05f * sf, 0.05f * sf, 0.05f * len, 0.125f};
+                                   0.05f * sf, 0.05f * sf, 0.05f * sf, 0.05f * sf, 0.05f * len,
+                                   (RIDGE_S_MAX - RIDGE_S_MIN) / 8.0f};
     // Fullness s stops at tol, not 10 tol: with the 12-point profile's straight paths a unit of s
     // moves the outer bump controls by up to 0.46 w at s = 0 (PROFILE_FULL minus the default table),
     // and h, w and s trade along a shallow valley in which the final stage's step falls below 10 tol
