@@ -86,10 +86,11 @@ static void template_side_keeps_to_the_data(void) {
 
 // The stage's gradient: away from the fit (h up 30 % so the crest's probes leave their gap, the pose
 // and the bend moved, the ends' offsets unequal so the gauge is active), 2 b / N from the normal
-// equations must match central differences of the stage's cost for the pose moves, h, w and the bend:
-// the Huber weights (crest points beyond the cap), the weighted residuals (the height over the
-// profile scaled by the slope's weight), the template side's rows (J = g.(dq - dP), weighted
-// N / probes) and the gauge's rows all enter b; a wrong weight, sign or chain rule shows at once.
+// equations must match central differences of the stage's cost for the pose moves, h, w, the bend
+// and the fullness: the Huber weights (crest points beyond the cap), the weighted residuals (the
+// height over the profile scaled by the slope's weight), the template side's rows (J = g.(dq - dP),
+// weighted N / probes) and the gauge's rows all enter b; a wrong weight, sign or chain rule shows at
+// once.
 static void surface_gradient_matches(void) {
     synth_truth t;
     fit_result r;
@@ -104,8 +105,8 @@ static void surface_gradient_matches(void) {
     CHECK(st->ls_eps < 0.5f);
     v[FIT_H] *= 1.3f, v[FIT_W] *= 0.95f, v[FIT_TY] += 0.04f, v[FIT_TZ] -= 0.03f, v[FIT_RX] += 0.004f;
     v[FIT_C1Z] += 0.04f, v[FIT_C3Z] -= 0.06f;
-    const uint8_t idx[FIT_PARAMS_MAX] = {FIT_TY, FIT_TZ, FIT_RX, FIT_RY, FIT_RZ, FIT_H, FIT_W, FIT_C1Z, FIT_C3Z};
-    const float step[] = {2e-4f, 2e-4f, 2e-5f, 2e-5f, 2e-5f, 2e-4f, 2e-4f, 2e-4f, 2e-4f};
+    const uint8_t idx[FIT_PARAMS_MAX] = {FIT_TY, FIT_TZ, FIT_RX, FIT_RY, FIT_RZ, FIT_H, FIT_W, FIT_C1Z, FIT_C3Z, FIT_S};
+    const float step[] = {2e-4f, 2e-4f, 2e-5f, 2e-5f, 2e-5f, 2e-4f, 2e-4f, 2e-4f, 2e-4f, 2e-3f};
     const uint32_t np = sizeof step / sizeof step[0];
     float A[FIT_PARAMS_MAX * FIT_PARAMS_MAX], b[FIT_PARAMS_MAX];
     CHECK(fit_footprint_normal_eq(st, v, np, idx, A, b) == CORE_OK);
@@ -113,18 +114,30 @@ static void surface_gradient_matches(void) {
     uint32_t rows;
     CHECK(fit_footprint_ms(st, v, 0, &ms, &rows) == CORE_OK); // the scan side's point count N
     CHECK(rows > 100u);
+    // A point crossing the foot band's edge (fit_cost.c: left out of the least squares, so the cost
+    // jumps there by design) within a step changes the scan side's count: the difference is then taken
+    // on the side whose point set is v's (one-sided), never across the jump.
+    const double f0 = surface_cost_at(st, v, 0);
     double g[FIT_PARAMS_MAX], gmax = 0.0;
+    int one_sided = 0;
     for (uint32_t k = 0; k < np; k++) {
         double f[2];
+        uint32_t n[2];
         for (int sgn = 0; sgn < 2; sgn++) {
             float w[FIT_PARAMS_MAX];
             memcpy(w, v, sizeof w);
             w[idx[k]] += (sgn ? -1 : 1) * step[k];
             f[sgn] = surface_cost_at(st, w, 0);
+            CHECK(fit_footprint_ms(st, w, 0, &ms, &n[sgn]) == CORE_OK);
         }
-        g[k] = (f[0] - f[1]) / (2.0 * step[k]);
+        if (n[0] == rows && n[1] == rows) g[k] = (f[0] - f[1]) / (2.0 * step[k]);
+        else if (n[0] == rows) g[k] = (f[0] - f0) / step[k], one_sided++;
+        else if (n[1] == rows) g[k] = (f0 - f[1]) / step[k], one_sided++;
+        else g[k] = NAN;
+        CHECK(g[k] == g[k]); // a point set changing on both sides within a step: pick smaller steps
         gmax = fmax(gmax, fabs(g[k]));
     }
+    printf("  one-sided differences (a point crossing the foot band's edge within the step): %d\n", one_sided);
     // 5 %, and beside it a floor of 0.2 % of the largest component: the template side's nearest points
     // switch within a difference's step, a noise far below what a wrong sign or weight makes.
     int bad = 0;
