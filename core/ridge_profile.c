@@ -45,16 +45,8 @@
 //   top and straight flanks were outside the family (at 90 % of h this end's half width is 0.25 FWHM, a
 //   66 deg trapezoid's 0.40), the fullness ran to its bound 1 and the fit's w sat in a flat valley there
 //   (corpus bases/12: w_sigma 0.59 mm, w +26 %; with the flat end s 1.49, w +14 %, h +3.4 %).
-// - The middle controls (tools/derive_profile_tables.py mids): the full side's path is the straight
-//   line (its middle the mean of the default and the bead end); the long side's middle gives its path
-//   the same tangent at s = 0, so the morph is smooth through the default (a quadratic Bezier leaves its
-//   start along twice middle minus start). With both paths straight the morph had a kink at s = 0 (the
-//   outermost control moved 0.62 w per unit of s on the long side, 0.46 w on the bead's): the
-//   members' FWHM and the fit's cost had different slopes in s on its two sides, and the fullness's
-//   central difference (core/fit_cost.c) straddled the kink at a cosine's s ~ 0.004. Its measured
-//   effect is small (bench_uncertainty laser 0.20 mm w +0.477 -> +0.434 %); a noisy cosine's fuller
-//   fullness (+0.038 at 0.05 mm from the probe, so w +0.14 %) is not from it. The full side and the
-//   ends are unchanged. The tool checks that the y stay in order along both paths.
+// - The middle controls are the straight lines' means (the paths are straight from the default to each
+//   end): a table between two tables that keep their y in order keeps them in order too.
 #define PROFILE_BUMP_N 5u
 static const float PROFILE_Y_OVER_W[PROFILE_BUMP_N] = {1.036724f, 1.03642f, 0.88232f, 0.629119f, 0.192599f};
 #define PROFILE_SHOULDER_OVER_H 0.262647f
@@ -66,7 +58,7 @@ static const float PROFILE_Y_OVER_W[PROFILE_BUMP_N] = {1.036724f, 1.03642f, 0.88
 static const float PROFILE_FULL[PROFILE_TABLE_N] = {0.579186f, 0.578943f, 0.578887f, 0.541619f, 0.234763f, 0.509643f};
 static const float PROFILE_FULL_MID[PROFILE_TABLE_N] = {0.807955f, 0.807682f, 0.730603f, 0.585369f, 0.213681f, 0.386145f};
 static const float PROFILE_LONG[PROFILE_TABLE_N] = {1.653180f, 1.551974f, 1.369719f, 0.729064f, 0.190645f, 0.057967f};
-static const float PROFILE_LONG_MID[PROFILE_TABLE_N] = {1.265493f, 1.265158f, 1.034037f, 0.672869f, 0.171517f, 0.139149f};
+static const float PROFILE_LONG_MID[PROFILE_TABLE_N] = {1.344952f, 1.294197f, 1.126019f, 0.679091f, 0.191622f, 0.160307f};
 // PROFILE_FLAT (s = RIDGE_S_MAX = 2), fuller than the bead: a trapezoid of flat top and straight flanks
 // each 0.2 of the FWHM wide (66 deg at h / w 0.45), fillets of 0.1 h at its four corners, as the corpus
 // draws trapezoids (tools/derive_profile_tables.py derive flat, the y then scaled so that the FWHM is

@@ -16,7 +16,7 @@ height and the FWHM (ridge_measure) of that fitted member against the target's.
   derive default|long|full|flat [--evals N] [--scratch]
                         Nelder-Mead on the table (start: the table in the file, or with --scratch the
                         rms-best table of a free least-squares fit); prints the table as C
-  mids                  the middle controls of the morph's paths (one tangent through s = 0)
+  mids                  the middle controls of the morph's paths (the straight lines' means)
 
 Run from the repository's top folder: /usr/bin/python3 tools/derive_profile_tables.py check
 """
@@ -296,18 +296,9 @@ def derive(end, evals, scratch):
 
 
 def mids():
-    """The paths' middle controls. The full side's path is the straight line (its middle the mean of
-    the default and the full end); the long side's middle makes its tangent at s = 0 the same, so the
-    morph is smooth through the default (a quadratic Bezier's tangent at its start is twice middle minus
-    default): the straight line's kink there biased the fullness, and w with it, under noise."""
     t = tables_in_source()
-    tangent = t['full'] - t['default']
-    for side, sign in (('full', 1), ('long', -1)):
-        mid = t['default'] + sign * tangent / 2
-        print('PROFILE_%s_MID %s' % (side.upper(), c_table(mid)))
-        ss = np.linspace(0, 1, 1001)[:, None]
-        path = (1 - ss) ** 2 * t['default'] + 2 * ss * (1 - ss) * mid + ss ** 2 * t[side]
-        print('  y in order along the path: %s' % bool(np.all(np.diff(path[:, :5], axis=1) <= 0)))
+    for side in ('full', 'long'):
+        print('PROFILE_%s_MID %s' % (side.upper(), c_table((t['default'] + t[side]) / 2)))
 
 
 def main(argv):
