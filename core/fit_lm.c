@@ -236,10 +236,15 @@ static core_err lm_iterate(fit_state *st, fit_lm_outcome *out) {
         fit_accept_buffer(st, buf);
         mn->lm_lambda = fm_maxf(mn->lm_lambda * FIT_LM_LAMBDA_DOWN, FIT_LM_LAMBDA_MIN);
         mn->lm_have = false;
-        // A heavily damped step is short, not converged; but with w held at its bound a short step is
-        // the others' (their damping grew from the refused trials that moved w off the bound): without
-        // this, seed 7's coverage/14 took 11 passes at lambda 1-16 for a cost 0.7 % lower.
-        *out = (small && (mn->lm_lambda < 1.0f || mn->lm_hold_w)) ? polish(st) : FIT_LM_GO_ON;
+        // A short, lightly damped step taken is Gauss-Newton's own end: the stage has converged. Handing
+        // it to the pattern search instead polished at 1.5 tolerances, two evaluations per free
+        // parameter and sweep for gains within the tolerances (corpus seed 2026 coverage/20: 16 LM
+        // evaluations, then 38 of polish; callgrind 182.7 -> 167.8 M; every verdict at seeds 2026, 7,
+        // 11 as before). A heavily damped step is short, not converged; but with w held at its bound a
+        // short step is the others' (their damping grew from the refused trials that moved w off the
+        // bound): without this, seed 7's coverage/14 took 11 passes at lambda 1-16 for a cost 0.7 % lower.
+        if (small && mn->lm_lambda < 1.0f) *out = FIT_LM_CONVERGED;
+        else *out = (small && mn->lm_hold_w) ? polish(st) : FIT_LM_GO_ON;
         return CORE_OK;
     }
     // A trial the objective cannot take at all (infeasible, not merely worse) while the fullness moves:
