@@ -814,8 +814,11 @@ static void bend_gauge_rows(const float v[FIT_PARAMS_MAX], uint32_t np, const ui
 // Relative steps of the forward differences in h and w (the profile model is rebuilt at h + dh, w + dw),
 // and the central-difference step of the rotation angles (radians).
 #define FIT_LM_DHW 1e-3f
-// Fullness step of its forward difference (the direct samplers at s and s + ds).
-#define FIT_LM_DS 0.01f
+// Fullness step of its central difference (the direct samplers at s - ds and s + ds, clamped to the
+// range): a forward difference's error (the profile bends with s) made LM refuse its steps near the
+// optimum and leave the last stage to the pattern search, which crept along the h/w/s valley. At 0.01
+// the cosine of tests/test_profile_bias.c read w up to +0.105 % over the grid's phases (0.005: +0.085 %).
+#define FIT_LM_DS 0.005f
 #define FIT_LM_DANGLE 1e-3f
 
 // The residual of the least squares at (y, z) on *pf: the weighted one (ls_residual) or the orthogonal
@@ -846,15 +849,13 @@ static core_err normal_eq_pass(fit_state *st, const float v[FIT_PARAMS_MAX], uin
     bool need_h = false, need_w = false, need_s = false;
     for (uint32_t k = 0; k < np; k++) need_h |= idx[k] == FIT_H, need_w |= idx[k] == FIT_W, need_s |= idx[k] == FIT_S;
     float dh = FIT_LM_DHW * fm_maxf(ha, v[FIT_W]), dw = FIT_LM_DHW * v[FIT_W];
-    float ds = v[FIT_S] + FIT_LM_DS <= RIDGE_S_MAX ? FIT_LM_DS : -FIT_LM_DS;
+    float s_hi = fm_minf(v[FIT_S] + FIT_LM_DS, RIDGE_S_MAX), s_lo = fm_maxf(v[FIT_S] - FIT_LM_DS, RIDGE_S_MIN);
+    float ds = s_hi - s_lo;
     if (need_h) profile_build(st, &st->ps_dh, v[FIT_H] + dh, v[FIT_W], v[FIT_S], false);
     if (need_w) profile_build(st, &st->ps_dw, v[FIT_H], v[FIT_W] + dw, v[FIT_S], false);
-    // The fullness derivative's base, the direct sampler at s: at s != 0 that is st->ps itself (the
-    // same polyline, so the same distances: the pass reuses d).
-    const fit_profile *s0 = v[FIT_S] != 0.0f ? &st->ps : &st->ps_s0;
     if (need_s) {
-        profile_build(st, &st->ps_ds, v[FIT_H], v[FIT_W], v[FIT_S] + ds, true);
-        if (s0 == &st->ps_s0) profile_build(st, &st->ps_s0, v[FIT_H], v[FIT_W], v[FIT_S], true);
+        profile_build(st, &st->ps_ds, v[FIT_H], v[FIT_W], s_hi, true);
+        profile_build(st, &st->ps_s0, v[FIT_H], v[FIT_W], s_lo, true);
     }
     // d(local point)/d(parameter): translations -row k of D; rotations G l with G = (dD/da)^T D.
     float D[9], G[3][9];
@@ -919,8 +920,8 @@ static core_err normal_eq_pass(fit_state *st, const float v[FIT_PARAMS_MAX], uin
                 const fit_profile *pf = p == FIT_H ? &st->ps_dh : &st->ps_dw;
                 J[k] = (residual_on(st, pf, weighted, ly, lz, lim) - r) / (p == FIT_H ? dh : dw);
             } else if (p == FIT_S) {
-                float r0 = s0 == &st->ps ? r : residual_on(st, s0, weighted, ly, lz, lim);
-                J[k] = (residual_on(st, &st->ps_ds, weighted, ly, lz, lim) - r0) / ds;
+                float r_hi = residual_on(st, &st->ps_ds, weighted, ly, lz, lim);
+                J[k] = (r_hi - residual_on(st, &st->ps_s0, weighted, ly, lz, lim)) / ds;
             } else if (p == FIT_C1Y) {
                 J[k] = -gyk * w1;
             } else if (p == FIT_C1Z) {
@@ -944,7 +945,7 @@ static core_err normal_eq_pass(fit_state *st, const float v[FIT_PARAMS_MAX], uin
         }
     }
     if (st->stage_surface) { // the objective's template side (fit_evaluate); not the final covariance's
-        fit_cover_diff df = {need_h ? &st->ps_dh : 0, need_w ? &st->ps_dw : 0, need_s ? &st->ps_ds : 0, need_s ? s0 : 0, dh,
+        fit_cover_diff df = {need_h ? &st->ps_dh : 0, need_w ? &st->ps_dw : 0, need_s ? &st->ps_ds : 0, need_s ? &st->ps_s0 : 0, dh,
                              dw, ds};
         fit_cover_rows(st, &ps, v, np, idx, D, G, &df, (float)rows, A, b);
         bend_gauge_rows(v, np, idx, (float)rows, A, b);

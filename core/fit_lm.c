@@ -187,7 +187,7 @@ static bool trial_of(const fit_minimiser *mn, const float *x, float *trial, bool
 // solves the equations.
 static bool next_trial(fit_minimiser *mn, float *trial, bool *small, bool *moved) {
     float x[FIT_PARAMS_MAX];
-    // Fullness held at a bound it presses against (the bead's 1, the long tail's -1) leaves the
+    // Fullness held at a bound it presses against (the flat end's RIDGE_S_MAX, the long tail's -1) leaves the
     // system: a clamped step would no longer be the solution for the others, and every trial would
     // fail.
     for (uint32_t k = 0; k < mn->lm_np; k++) {
@@ -236,10 +236,15 @@ static core_err lm_iterate(fit_state *st, fit_lm_outcome *out) {
         fit_accept_buffer(st, buf);
         mn->lm_lambda = fm_maxf(mn->lm_lambda * FIT_LM_LAMBDA_DOWN, FIT_LM_LAMBDA_MIN);
         mn->lm_have = false;
-        // A heavily damped step is short, not converged; but with w held at its bound a short step is
-        // the others' (their damping grew from the refused trials that moved w off the bound): without
-        // this, seed 7's coverage/14 took 11 passes at lambda 1-16 for a cost 0.7 % lower.
-        *out = (small && (mn->lm_lambda < 1.0f || mn->lm_hold_w)) ? polish(st) : FIT_LM_GO_ON;
+        // A short, lightly damped step taken is Gauss-Newton's own end: the stage has converged. Handing
+        // it to the pattern search instead polished at 1.5 tolerances, two evaluations per free
+        // parameter and sweep for gains within the tolerances (corpus seed 2026 coverage/20: 16 LM
+        // evaluations, then 38 of polish; callgrind 182.7 -> 167.8 M; every verdict at seeds 2026, 7,
+        // 11 as before). A heavily damped step is short, not converged; but with w held at its bound a
+        // short step is the others' (their damping grew from the refused trials that moved w off the
+        // bound): without this, seed 7's coverage/14 took 11 passes at lambda 1-16 for a cost 0.7 % lower.
+        if (small && mn->lm_lambda < 1.0f) *out = FIT_LM_CONVERGED;
+        else *out = (small && mn->lm_hold_w) ? polish(st) : FIT_LM_GO_ON;
         return CORE_OK;
     }
     // A trial the objective cannot take at all (infeasible, not merely worse) while the fullness moves:
