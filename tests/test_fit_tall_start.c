@@ -1,9 +1,11 @@
-// A start as tall as the scan is not fitted (core/fit.c, start_as_tall). Seed 11's coverage/11 and
-// coverage/29 are tight crops (the base 2.5-3 w across) whose candidates stand on a normal across the
-// scan: the start's height is the scan's width, 3-5 times what the scan's height span allows. Fitted,
-// they ended refused after 512 and 883 evaluations (coverage/29: 1.32 G instructions, 68 % of it in
-// footprint residuals of points far from the template); now they are refused at the cost of the final
-// measures alone. Tall and narrow ribs that stand on the scan's own normal are fitted as before.
+// A start as tall as the scan is not fitted (core/fit.c, start_as_tall). Seed 11's coverage/29 is a
+// tight crop (the base 2.5-3 w across) whose candidate stands on a normal across the scan: the start's
+// height is the scan's width, about twice what the scan's height span allows. Fitted, it ended refused
+// after 883 evaluations (1.32 G instructions, 68 % of it in footprint residuals of points far from the
+// template); now it is refused at the cost of the final measures alone. Tall and narrow ribs that stand
+// on the scan's own normal are fitted as before. (coverage/11, refused the same way on x86-64, is not
+// asserted: on armhf its initialisation's rounding picks another candidate, which measures the ridge
+// right, h 1.030 for 1.019 and w 1.341 for 1.367, so its verdict is not the same on every target.)
 #include "tests/check.h"            // RUN, CHECK
 #include "tests/fit_harness.h"      // fh_fit_corpus_case, fh_compare
 #include "core/fit/fit_no_ridge.h"  // fit_as_tall_as_scan
@@ -20,17 +22,14 @@ static void tall_limit(void) {
     CHECK(!fit_as_tall_as_scan(-2.44f, 1.6f, 0.05f));
 }
 
-static void sideways_starts_refused_unfitted(void) {
-    static const char *const names[] = {"coverage/11", "coverage/29"};
-    for (unsigned k = 0; k < 2u; k++) {
-        fit_result r;
-        synth_truth t;
-        int st = fh_fit_corpus_case(names[k], 11u, &t, &r);
-        printf("  %s: %u evaluations, %s\n", names[k], r.evaluations, r.no_ridge_why ? r.no_ridge_why : "(reported)");
-        CHECK(st == CORE_ERR_NO_RIDGE);
-        CHECK(r.stop == FIT_STOP_NO_RIDGE);
-        CHECK(r.evaluations <= FINAL_EVALS_MAX);
-    }
+static void sideways_start_refused_unfitted(void) {
+    fit_result r;
+    synth_truth t;
+    int st = fh_fit_corpus_case("coverage/29", 11u, &t, &r);
+    printf("  coverage/29: %u evaluations, %s\n", r.evaluations, r.no_ridge_why ? r.no_ridge_why : "(reported)");
+    CHECK(st == CORE_ERR_NO_RIDGE);
+    CHECK(r.stop == FIT_STOP_NO_RIDGE);
+    CHECK(r.evaluations <= FINAL_EVALS_MAX);
 }
 
 static void tall_ribs_still_fitted(void) {
@@ -49,7 +48,7 @@ static void tall_ribs_still_fitted(void) {
 
 int main(void) {
     RUN(tall_limit);
-    RUN(sideways_starts_refused_unfitted);
+    RUN(sideways_start_refused_unfitted);
     RUN(tall_ribs_still_fitted);
     CHECK_EXIT();
 }
