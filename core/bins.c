@@ -49,14 +49,6 @@ static inline float bins_d2(const bins *b, uint32_t i, float qx, float qy, float
     return dx * dx + dy * dy + dz * dz;
 }
 
-// Cell index along one axis for grid coordinate g (already (v - lo) / cell), clamped to [0, n).
-static inline uint32_t bins_axis_index(float g, uint32_t n) {
-    if (!(g > 0.0f)) return 0u; // also catches NaN
-    if (g >= (float)n) return n - 1u;
-    uint32_t i = (uint32_t)g;
-    return i < n ? i : n - 1u;
-}
-
 static inline uint32_t bins_cell_of(const bins *b, float x, float y, float z) {
     uint32_t ix = bins_axis_index((x - b->lo[0]) * b->inv_cell[0], b->nx);
     uint32_t iy = bins_axis_index((y - b->lo[1]) * b->inv_cell[1], b->ny);

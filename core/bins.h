@@ -29,6 +29,14 @@ typedef struct bins {
     float safe_unit;
 } bins;
 
+// Cell index along one axis (as bins_build files a point) for grid coordinate g (already (v - lo) / cell), clamped to [0, n).
+static inline uint32_t bins_axis_index(float g, uint32_t n) {
+    if (!(g > 0.0f)) return 0u; // also catches NaN
+    if (g >= (float)n) return n - 1u;
+    uint32_t i = (uint32_t)g;
+    return i < n ? i : n - 1u;
+}
+
 // Storage for a grid of `cells` cells, to declare static next to the points it indexes.
 // At the defaults this is 128 KB, 2 bytes per scan point at CLOUD_POINTS_MAX: with the cloud's 12,
 // the scan costs BINS_BYTES_PER_POINT = 14 bytes of static RAM per point, all in.

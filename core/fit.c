@@ -143,7 +143,6 @@ core_err fit_begin(fit_state *st, const fit_config *cfg, const bins *scan) {
     st->run = st->stage = 0;
     st->best_run = 0;
     st->refused_owners = 0;
-    st->refuse_chain = false;
     st->fallbacks = 0;
     st->mn.cost_valid = false;
     st->mn.M = FIT_COST_INFEASIBLE; // no M of an earlier fit reaches this one's progress
@@ -161,17 +160,23 @@ core_err fit_begin(fit_state *st, const fit_config *cfg, const bins *scan) {
     return CORE_OK;
 }
 
+// Ends the fit as no ridge found, before the final measures: the result keeps its diagnostics and
+// reason; it gets the stop and the time so far.
+static int end_no_ridge(fit_state *st) {
+    st->phase = FIT_PHASE_NO_RIDGE;
+    st->stop = st->result.stop = FIT_STOP_NO_RIDGE;
+    uint64_t n = now(st);
+    st->result.elapsed_us = n >= st->t0 ? n - st->t0 : 0u;
+    return CORE_ERR_NO_RIDGE;
+}
+
 // Ends the fit on an error of the initialisation: no ridge (diagnostics kept) or anything else.
 static int init_failed(fit_state *st, core_err e) {
     if (e != CORE_ERR_NO_RIDGE) {
         st->phase = FIT_PHASE_IDLE;
         return e;
     }
-    st->phase = FIT_PHASE_NO_RIDGE;
-    st->stop = st->result.stop = FIT_STOP_NO_RIDGE;
-    uint64_t n = now(st);
-    st->result.elapsed_us = n >= st->t0 ? n - st->t0 : 0u;
-    return e;
+    return end_no_ridge(st);
 }
 
 // The initialisation's figures the result reports (a no-ridge one too).
@@ -272,10 +277,11 @@ static bool run_failed(const fit_state *st) {
 // AUTO's first run failed (run_failed: h at its floor, or the template off the data) where more runs
 // would follow (yaw perturbations, other candidates). Over the acceptance corpus at seeds 2026, 7, 11,
 // 3 and 5 (2,030 cases) such a chain never ended in a correct measurement: every one was refused after
-// up to five whole fits but seed 3's bases/30, reported with a wrong h (0.026 for 0.229, at its floor). The fit is refused after the first run instead (seed 7's neg_flat/3: 4 fits,
-// 175.5 M instructions, for a refusal).
+// up to five whole fits but seed 3's bases/30, reported with a wrong h (0.026 for 0.229, at its
+// floor). The fit is refused after the first run instead (seed 7's neg_flat/3: 4 fits, 175.5 M
+// instructions, for a refusal).
 static bool chain_refused(const fit_state *st, bool failed) {
-    return st->cfg.strategy == FIT_STRATEGY_AUTO && failed && st->run == 0u && st->run + 1u < st->runs_n;
+    return st->cfg.strategy == FIT_STRATEGY_AUTO && failed && st->run == 0u && st->runs_n > 1u;
 }
 
 // Ends the fit refused after a failed first run (chain_refused).
@@ -285,29 +291,25 @@ static int refuse_collapsed(fit_state *st) {
                       "template leaves the data: nothing stands out as a ridge there; crop the scan to the "
                       "feature, or give --start)";
     r->evaluations = st->evals;
-    uint64_t n = now(st);
-    r->elapsed_us = n >= st->t0 ? n - st->t0 : 0u;
-    st->phase = FIT_PHASE_NO_RIDGE;
-    st->stop = r->stop = FIT_STOP_NO_RIDGE;
-    return CORE_ERR_NO_RIDGE;
+    return end_no_ridge(st);
 }
 
-static void end_run(fit_state *st, bool *more) {
+// What follows a run's end: the next run (started), the final measures, or a refusal (chain_refused).
+typedef enum run_next { RUN_NEXT_STARTED, RUN_NEXT_FINISH, RUN_NEXT_REFUSED } run_next;
+
+static run_next end_run(fit_state *st) {
     bool better = !st->best_valid || st->mn.cost < st->best_cost;
     bool failed = run_failed(st);
     if (better) save_run_best(st);
-    *more = false;
-    if (chain_refused(st, failed)) {
-        st->refuse_chain = true;
-        return;
-    }
+    if (chain_refused(st, failed)) return RUN_NEXT_REFUSED;
     // The runs after a failed one, until one as tall as the scan (start_as_tall): the best so far stands.
     if (st->cfg.strategy == FIT_STRATEGY_AUTO && failed && st->run + 1u < st->runs_n &&
         !start_as_tall(st, st->run + 1u)) {
         st->run++;
         start_run(st);
-        *more = true;
+        return RUN_NEXT_STARTED;
     }
+    return RUN_NEXT_FINISH;
 }
 
 // The search is over: the reported measures follow in the next slices (they cost more than an evaluation).
@@ -464,11 +466,9 @@ int fit_step(fit_state *st, uint32_t evals_max) {
                 continue;
             }
             st->stop = r == 1 ? FIT_STOP_CONVERGED : (stage_timeout ? FIT_STOP_TIMEOUT : FIT_STOP_EVALS);
-            bool more;
-            end_run(st, &more);
-            if (more) continue;
-            if (st->refuse_chain) return refuse_collapsed(st);
-            return finish(st);
+            run_next next = end_run(st);
+            if (next == RUN_NEXT_STARTED) continue;
+            return next == RUN_NEXT_REFUSED ? refuse_collapsed(st) : finish(st);
         }
     }
     return FIT_RUNNING;

@@ -560,14 +560,22 @@ static uint32_t noise_partner(const fit_state *st, const pose *ps, uint32_t j, u
     return fit_pair_partner(st->scan, st->fp_idx, st->fp_n, stride, j, normal, near2, 2.0f * st->ls_cap);
 }
 
+// Scan point i's footprint coordinates (*ly, *lz) in nb's frame; false when it is outside the
+// footprint or in the foot band (not in the least squares).
+static inline bool band_local(const fit_state *st, const noise_band *nb, uint32_t i, float *ly, float *lz) {
+    float l[3];
+    *ly = *lz = 0.0f;
+    bool used = footprint_local(&nb->f, nb->ps, st->scan, i, l, ly, lz);
+    return used && !(nb->hs * *lz > nb->foot_lo && nb->hs * *lz < nb->foot_hi && fm_absf(*ly) < nb->foot_y);
+}
+
 // Scan point i's signed orthogonal residual *r (+ above the profile) and the cos^2 *c2 of the
 // profile's slope under it, for noise_shape; false when it is not in the least squares (outside it,
 // in the foot band, or capped: an outlier).
 static bool shape_residual(const fit_state *st, const noise_band *nb, uint32_t i, float *r, float *c2) {
-    float l[3], ly = 0.0f, lz = 0.0f, ny, nz;
+    float ly, lz, ny, nz;
     uint32_t where = PROFILE_NEAR_CAP;
-    bool used = footprint_local(&nb->f, nb->ps, st->scan, i, l, &ly, &lz);
-    used = used && !(nb->hs * lz > nb->foot_lo && nb->hs * lz < nb->foot_hi && fm_absf(ly) < nb->foot_y);
+    bool used = band_local(st, nb, i, &ly, &lz);
     float d = used ? profile_nearest(&st->ps, ly, lz, nb->cap, &where) : nb->cap;
     if (!(d < nb->cap)) return false;
     profile_near_point(&st->ps, where, ly, lz, &ny, &nz);
@@ -987,10 +995,9 @@ float fit_profile_height_at(const fit_profile *pf, float y) {
 // distance for isotropic noise), for fit_footprint_residual_stats; *base when it lies on the flat base,
 // where the model is exact and r is the noise alone. False when it is not in the least squares.
 static bool stats_residual(const fit_state *st, const noise_band *nb, uint32_t i, float *r, bool *base) {
-    float l[3], ly = 0.0f, lz = 0.0f, gy, gz, d = nb->cap;
+    float ly, lz, gy, gz, d = nb->cap;
     *r = 0.0f;
-    bool used = footprint_local(&nb->f, nb->ps, st->scan, i, l, &ly, &lz);
-    used = used && !(nb->hs * lz > nb->foot_lo && nb->hs * lz < nb->foot_hi && fm_absf(ly) < nb->foot_y);
+    bool used = band_local(st, nb, i, &ly, &lz);
     if (used && st->ls_eps < 1.0f) *r = ls_residual(st, &st->ps, ly, lz, &gy, &gz), d = fm_absf(*r);
     else if (used) d = profile_distance(st, ly, lz, nb->cap), *r = lz >= fit_profile_height_at(&st->ps, ly) ? d : -d;
     *base = ly <= st->ps.flat_lo || ly >= st->ps.flat_hi;

@@ -1,4 +1,5 @@
 // Neighbour pairs by in-plane position (see fit_pairs.h).
+#include "bins.h"      // bins_axis_index
 #include "fit_pairs.h" // fit_pair_partner, FIT_PAIR_LAYERS_MAX, FIT_PAIR_COLUMNS_MAX
 #include "fmath.h"     // fm_sqrtf
 
@@ -11,15 +12,6 @@ static uint32_t lower_bound(const uint32_t *list, uint32_t n, uint32_t key) {
         else hi = mid;
     }
     return lo;
-}
-
-// The point's cell along one axis (clamped as bins_build clamps it).
-static uint32_t axis_cell(float v, float lo, float inv, uint32_t cells) {
-    float g = (v - lo) * inv;
-    if (!(g > 0.0f)) return 0u;
-    if (g >= (float)cells) return cells - 1u;
-    uint32_t i = (uint32_t)g;
-    return i < cells ? i : cells - 1u;
 }
 
 // How many cells of edge `cell` cover `dist`, at most `max`.
@@ -46,9 +38,9 @@ uint32_t fit_pair_partner(const bins *b, const uint32_t *list, uint32_t n, uint3
     }
     float px = b->x[i], py = b->y[i], pz = b->z[i], best2 = near2, near = fm_sqrtf(near2);
     uint32_t c[3], r[3];
-    c[0] = axis_cell(px, b->lo[0], b->inv_cell[0], b->nx);
-    c[1] = axis_cell(py, b->lo[1], b->inv_cell[1], b->ny);
-    c[2] = axis_cell(pz, b->lo[2], b->inv_cell[2], b->nz);
+    c[0] = bins_axis_index((px - b->lo[0]) * b->inv_cell[0], b->nx);
+    c[1] = bins_axis_index((py - b->lo[1]) * b->inv_cell[1], b->ny);
+    c[2] = bins_axis_index((pz - b->lo[2]) * b->inv_cell[2], b->nz);
     r[0] = reach_cells(near, b->cell[0], FIT_PAIR_COLUMNS_MAX);
     r[1] = reach_cells(near, b->cell[1], FIT_PAIR_COLUMNS_MAX);
     r[2] = reach_cells(reach_z + near, b->cell[2], FIT_PAIR_LAYERS_MAX);

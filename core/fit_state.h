@@ -256,7 +256,6 @@ typedef struct fit_state {
     pose best_pose;
     float best_intr[FIT_PARAMS_MAX];
     bool run_best_valid;
-    bool refuse_chain;           // AUTO's first run failed with more runs to follow: refused (fit.c)
     uint32_t best_run;           // the run the best came from
 
     // Fallback after a refusal of the final step (fit.c): the candidates (tags, as bits) refused so far,
