@@ -88,11 +88,37 @@ static void thin_flank_occluded_or_claimed(void) {
     CHECK(reason_has(&in, "points of another feature"));
 }
 
+// The share of the footprint's variance the feature leaves, beyond the noise. Seed 17's neg_step/6, a
+// 0.64 mm step under 0.03 mm noise, came back as h 0.36 w 4.7: its template, tilted and bent to join
+// the two levels, left 0.34 of the variance (the plain share passes under 0.5), 0.30 of its part beyond
+// the noise. A noisy ridge leaving the same plain share, all of it noise, is reported; so is a ridge
+// out of the family leaving 7 % beyond the noise (the most any corpus success left at five seeds).
+static void step_edge_explains_too_little_beyond_noise(void) {
+    no_ridge_in in = clean_ridge();
+    in.noise = 0.0304f, in.h = 0.364f, in.w = 4.72f, in.rms_fp = 0.08f, in.M_trim = 0.16f, in.zspan = 0.83f;
+    in.h_sigma = 0.011f, in.w_sigma = 0.28f;
+    float n2 = in.noise * in.noise;
+    in.ev.ms_base = 0.0166f, in.ev.ms_feature = 0.0057f;
+    CHECK(in.ev.ms_feature <= 0.5f * in.ev.ms_base); // the plain share passes
+    CHECK(reason_has(&in, "explains too little"));
+    in.ev.ms_feature = n2 + 0.07f * (in.ev.ms_base - n2); // out of the family, beyond the noise
+    CHECK(fit_no_ridge_reason(&in) == NULL);
+    in.ev.ms_feature = n2 + 0.21f * (in.ev.ms_base - n2);
+    CHECK(reason_has(&in, "explains too little"));
+    // The noisy ridge: the base's variance three times the noise's, the feature's the noise's alone.
+    in.noise = 0.074f, n2 = in.noise * in.noise;
+    in.ev.ms_base = 3.0f * n2, in.ev.ms_feature = 1.02f * n2;
+    CHECK(in.ev.ms_feature > 0.3f * in.ev.ms_base);
+    in.h = 5.0f * in.noise; // out of the noise's height rule
+    CHECK(fit_no_ridge_reason(&in) == NULL);
+}
+
 int main(void) {
     RUN(clean_fit_reported);
     RUN(undetermined_width_refused);
     RUN(undetermined_height);
     RUN(template_leaning_on_base_refused);
     RUN(thin_flank_occluded_or_claimed);
+    RUN(step_edge_explains_too_little_beyond_noise);
     CHECK_EXIT();
 }

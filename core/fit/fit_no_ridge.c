@@ -7,6 +7,8 @@
 #define FIT_SIGMA_K 3.0f         // nor one within this many of its own uncertainty
 #define FIT_FOLLOW_MAX 0.3f      // nor one whose footprint rms residual exceeds this fraction of |h|
 #define FIT_EXPLAIN_MAX 0.5f     // nor one that leaves more than this share of the footprint's variance about the base
+#define FIT_EXPLAIN_SIGNAL_MAX 0.2f // nor, where that variance stands clear of the noise, more than this share
+                                    // of its part beyond the noise
 #define FIT_ZONE_POINTS_MIN 3u   // nor one missing a flank or a base side (points in each zone, at least)
 #define FIT_ZONE_SHARE_MIN 0.15f // and at least this share of the same zone on the other side
 #define FIT_LEVEL_K 3.0f         // base sides level: within this many noise sigmas (or FIT_LEVEL_H of |h|)
@@ -81,6 +83,14 @@ const char *fit_no_ridge_reason(const no_ridge_in *in) {
     // base's alone (a ridge, even out of the template family, explains far more; a step, a corner, a
     // blob or the base's own shape does not).
     if (!(ev->ms_feature >= 0.0f) || !(ev->ms_feature <= FIT_EXPLAIN_MAX * ev->ms_base))
+        return "the fitted feature explains too little of the surface under it";
+    // The share above counts the noise on both sides, so a step's edge with a template tilted and bent
+    // to join its two levels passed it (explaining 66 % of a 0.64 mm step's departure from that base);
+    // beyond the noise, a ridge in the family explains all but its noise and one out of it (a triangle,
+    // an asymmetric or flat-topped profile) all but a few %, where such an edge leaves 30 %.
+    float noise2 = in->noise * in->noise;
+    if (ev->ms_base > 2.0f * noise2 &&
+        !(ev->ms_feature - noise2 <= FIT_EXPLAIN_SIGNAL_MAX * (ev->ms_base - noise2)))
         return "the fitted feature explains too little of the surface under it";
     const char *shape = shape_reason(in);
     if (shape) return shape;
