@@ -124,13 +124,8 @@ int fit_final_step(fit_state *st);
 // M of a template whose one wall the scanner could not see: the mean of the distances d[0..m) of its
 // points, their local across positions y[0..m), leaving out the points of one flank (0 < |y| <= flank
 // on the side with the larger sum of distances), then the worst FIT_M_TRIM of the rest, as M_trim.
-// Points whose d[i] is negative (fit_leave_out_steep_walls) are left out before anything else.
-// Reorders d (scratch). 0 for m == 0 or when every point is left out.
+// Reorders d (scratch). 0 for m == 0.
 float fit_m_without_flank(float *d, const float *y, uint32_t m, float flank);
-// Marks (d[i] = -1) the points of a template sampled as ridge_sample lays them out (m points in
-// `rows` rows across the profile; y, z local) that lie on a wall steeper than 70 deg from the base
-// plane, where a scanner looking along the base normal records next to nothing (fit_result.c).
-void fit_leave_out_steep_walls(float *d, const float *y, const float *z, uint32_t m, uint32_t rows);
 // Scan-frame params of a pose and intrinsic vector.
 void fit_params_of(const fit_state *st, const pose *p, const float intr[FIT_PARAMS_MAX], fit_params *out);
 

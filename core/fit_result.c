@@ -42,11 +42,11 @@ float fit_m_without_flank(float *d, const float *y, uint32_t m, float flank) {
     if (m == 0u) return 0.0f;
     float side[2] = {0.0f, 0.0f};
     for (uint32_t i = 0; i < m; i++)
-        if (d[i] >= 0.0f && fm_absf(y[i]) <= flank && y[i] != 0.0f) side[y[i] > 0.0f ? 1u : 0u] += d[i];
+        if (fm_absf(y[i]) <= flank && y[i] != 0.0f) side[y[i] > 0.0f ? 1u : 0u] += d[i];
     const bool right = side[1] > side[0]; // the flank left out: the one farther from the data
     uint32_t n = 0;
     for (uint32_t i = 0; i < m; i++) {
-        bool out = d[i] < 0.0f || (fm_absf(y[i]) <= flank && y[i] != 0.0f && (y[i] > 0.0f) == right);
+        bool out = fm_absf(y[i]) <= flank && y[i] != 0.0f && (y[i] > 0.0f) == right;
         if (!out) d[n++] = d[i]; // in place: the kept distances move down, none is read twice
     }
     if (n == 0u) return 0.0f;
@@ -56,26 +56,6 @@ float fit_m_without_flank(float *d, const float *y, uint32_t m, float flank) {
     float sum = 0.0f;
     for (uint32_t i = 0; i < keep; i++) sum += d[i];
     return sum / (float)keep;
-}
-
-// A scanner looking along the base normal (a height map, a laser line, a probe grid) samples a wall
-// of slope theta at spacing / cos theta across it: a wall steeper than 70 deg (cos 0.34, three times
-// sparser than the base) gets a point or two per profile, a vertical one only the jump at its top.
-// The template points on such a wall have no data to be near whatever the fit, so the occluded-wall
-// M does not judge them (a 12 mm deep slot seen by a laser profiler: M 0.91 with its walls, at a
-// limit of 0.86, where its floor and lands lie on the data within 0.3 mm).
-#define FIT_WALL_SIN2 0.883f // sin^2 70 deg
-
-void fit_leave_out_steep_walls(float *d, const float *y, const float *z, uint32_t m, uint32_t rows) {
-    if (rows == 0u || rows > m) return;
-    for (uint32_t k = 0; k < rows; k++) {
-        uint32_t o = k * m / rows, o1 = (k + 1u) * m / rows; // ridge_sample's rows, across the profile
-        for (uint32_t i = o; i < o1; i++) {
-            uint32_t a = i > o ? i - 1u : i, b = i + 1u < o1 ? i + 1u : i;
-            float dy = y[b] - y[a], dz = z[b] - z[a];
-            if (a != b && dz * dz > FIT_WALL_SIN2 * (dy * dy + dz * dz)) d[i] = -1.0f;
-        }
-    }
 }
 
 static core_err no_ridge(fit_result *r, const char *why) {
@@ -244,11 +224,10 @@ int fit_final_step(fit_state *st) {
         break;
     }
     case FINAL_OCCLUDED: {
-        // M with one flank of the template left out, and its steep walls: an occluded wall (fit_no_ridge.c).
+        // M with one flank of the template left out: an occluded wall (fit_no_ridge.c).
         const ridge_template *t = &st->tmpl[c->buf];
         for (uint32_t i = 0; i < c->mt; i++)
             st->scratch[i] = bins_nearest(st->scan, st->wx[i], st->wy[i], st->wz[i], 3.0e38f, &st->hints[i]);
-        fit_leave_out_steep_walls(st->scratch, t->y, t->z, c->mt, t->rows);
         c->M_occluded = fit_m_without_flank(st->scratch, t->y, c->mt, FIT_ZONE_BASE * v[FIT_W]);
         fit_params_of(st, &st->best_pose, v, &r->params);
         for (uint32_t k = 0; k < 3u; k++) {

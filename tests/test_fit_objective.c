@@ -11,7 +11,7 @@
 #include <stdlib.h>                 // qsort, rand
 #include "tests/check.h"            // RUN, CHECK, CHECK_NEAR
 #include "tests/fit_harness.h"      // fh_load, fh_config, fh_run, fh_fit_corpus_case
-#include "core/fit_cover.h"         // fit_cover_cost, fit_m_without_flank, fit_leave_out_steep_walls
+#include "core/fit_cover.h"         // fit_cover_cost, fit_m_without_flank
 #include "sim/synth/synth_corpus.h" // SYNTH_CORPUS_SEED
 
 // A cosine ridge (h 2.1, w 2.7) on a 0.25 mm ideal grid with a little noise, fitted by AUTO: the
@@ -218,40 +218,10 @@ static void occluded_flank_m(void) {
     }
 }
 
-// The steep walls' leave-out (fit_leave_out_steep_walls): a 12 mm deep trapezoidal groove 8 mm wide
-// (flanks 1.6 mm across, 82 deg) has its wall points marked and nothing else: every mark lies within
-// the flanks (0.4-0.6 w from the axis), the floor and lands keep their distances. The same groove 2 mm
-// deep (51 deg walls, which a scanner looking along the normal samples well) has none marked.
-static void steep_walls_left_out(void) {
-    static ridge_template t;
-    static float d[TEMPLATE_POINTS_MAX];
-    const float deep[2] = {-12.0f, -2.0f};
-    for (int k = 0; k < 2; k++) {
-        ridge_shape sh;
-        ridge_shape_straight(&sh, deep[k], 8.0f, 28.0f, 35.0f);
-        sh.s = 2.0f;
-        CHECK(ridge_sample(&sh, 1300u, &t) == CORE_OK);
-        for (uint32_t i = 0; i < t.m; i++) d[i] = 0.5f;
-        fit_leave_out_steep_walls(d, t.y, t.z, t.m, t.rows);
-        uint32_t marked = 0, outside = 0;
-        for (uint32_t i = 0; i < t.m; i++) {
-            if (d[i] >= 0.0f) continue;
-            marked++;
-            if (fabsf(t.y[i]) < 0.4f * 8.0f || fabsf(t.y[i]) > 0.6f * 8.0f) outside++;
-        }
-        printf("  h %.0f: %u of %u points on walls, %u of them outside the flanks\n", (double)deep[k], marked,
-               t.m, outside);
-        CHECK(outside == 0u);
-        if (k == 0) CHECK(marked > t.m / 3u); // two 12 mm walls: nearly half of the profile's arclength
-        else CHECK(marked == 0u);
-    }
-}
-
 int main(void) {
     RUN(template_side_keeps_to_the_data);
     RUN(surface_gradient_matches);
     RUN(family_misfit_points_keep_pulling);
     RUN(occluded_flank_m);
-    RUN(steep_walls_left_out);
     CHECK_EXIT();
 }
