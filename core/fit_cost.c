@@ -458,6 +458,30 @@ static void foot_band(const fit_state *st, const float v[FIT_PARAMS_MAX], float 
     *across = FIT_ZONE_BASE * v[FIT_W];
 }
 
+// Whether a point at across offset ly whose height is judged as z lies in the foot band (foot_band's
+// hs, lo, hi, across).
+static inline bool in_foot_band(float hs, float lo, float hi, float across, float ly, float z) {
+    float zl = hs * z;
+    return zl > lo && zl < hi && fm_absf(ly) < across;
+}
+
+// The height the weighted least squares' foot band judges a point by: that of its foot on the profile
+// along the noise, z - r s with r the weighted residual and s = 1 / sqrt(1 + eps g'^2) (ls_residual's
+// r and d r / d z), not its own height z. Noise with variances (eps, 1) s_n^2 across and along the base
+// normal moves (y, z) by (a, b); to first order r moves by (b - g' a) s and this height by
+// (eps g'^2 b + g' a) s^2, whose covariance is (eps g'^2 - g'^2 eps) s^3 s_n^2 = 0: which points the
+// band leaves out is independent of their residuals. By the point's own height, a point just outside
+// the band's edge was kept more often when its noise pushed it away from the band, so the points kept
+// there leaned outwards on average (w +0.1 % at 0.05 mm of probe noise, +0.13 % at 0.2 mm of laser noise).
+static inline float foot_height(float lz, float r, float s) { return lz - r * s; }
+
+// A surface stage's list (ls_idx) marks with this bit the points its first evaluation found in the
+// foot band: the band stays that evaluation's while the stage moves the template. Chosen by each
+// evaluation's template, the foot's height moved with w and s, so points crossed the band's edges as the
+// shape changed, each step's cost jumped and the least squares stopped short (laser w -1.2 % on a seed).
+#define FIT_LS_IN_FOOT 0x80000000u
+_Static_assert(CLOUD_POINTS_MAX <= FIT_LS_IN_FOOT, "scan point indices leave ls_idx's foot bit free");
+
 // Subset point j lies in another AUTO candidate's band than the one this run fits.
 static inline bool in_other_band(const fit_state *st, uint32_t j) {
     return st->owner >= 0 && st->sub_owner[j] >= 0 && st->sub_owner[j] != st->owner;
@@ -566,7 +590,7 @@ static inline bool band_local(const fit_state *st, const noise_band *nb, uint32_
     float l[3];
     *ly = *lz = 0.0f;
     bool used = footprint_local(&nb->f, nb->ps, st->scan, i, l, ly, lz);
-    return used && !(nb->hs * *lz > nb->foot_lo && nb->hs * *lz < nb->foot_hi && fm_absf(*ly) < nb->foot_y);
+    return used && !in_foot_band(nb->hs, nb->foot_lo, nb->foot_hi, nb->foot_y, *ly, *lz);
 }
 
 // Scan point i's signed orthogonal residual *r (+ above the profile) and the cos^2 *c2 of the
@@ -637,17 +661,26 @@ static float footprint_term(fit_state *st, const pose *ps, const float v[FIT_PAR
     ls_select sel;
     ls_select_of(st, st->sub_n / (nsub ? nsub : 1u), &sel);
     if (!surface_ls) sel.fixed = sel.listed = false, sel.idx = st->fp_idx, sel.n = st->fp_n;
+    const bool weighted = surface_ls && st->ls_eps < 1.0f;
     for (uint32_t j = 0; j < sel.n; j += sel.stride) {
         float l[3], ly, lz;
-        uint32_t i = sel.idx[j];
+        uint32_t i = sel.idx[j] & ~FIT_LS_IN_FOOT;
         if (!ls_local(&sel, &f, ps, b, i, l, &ly, &lz)) continue;
         if (record) st->ls_idx[under] = i; // under < fp_n <= FIT_FOOTPRINT_MAX <= FIT_SUBSET_MAX
         under++;
-        float zl = hs * lz;
-        if (zl > foot_lo && zl < foot_hi && fm_absf(ly) < foot_y) continue;
         float d, gy, gz;
-        if (surface_ls && st->ls_eps < 1.0f) d = fm_absf(ls_residual(st, &st->ps, ly, lz, &gy, &gz));
-        else d = profile_distance(st, ly, lz, surface_ls ? FIT_HUBER_FAR * cap : cap);
+        if (weighted) {
+            if (sel.listed && (sel.idx[j] & FIT_LS_IN_FOOT)) continue;
+            float r = ls_residual(st, &st->ps, ly, lz, &gy, &gz);
+            if (!sel.listed && in_foot_band(hs, foot_lo, foot_hi, foot_y, ly, foot_height(lz, r, gz))) {
+                if (record) st->ls_idx[under - 1u] |= FIT_LS_IN_FOOT;
+                continue;
+            }
+            d = fm_absf(r);
+        } else {
+            if (in_foot_band(hs, foot_lo, foot_hi, foot_y, ly, lz)) continue;
+            d = profile_distance(st, ly, lz, surface_ls ? FIT_HUBER_FAR * cap : cap);
+        }
         sum += surface_ls ? huber_loss(d, cap) : squared ? d * d : d;
         count++;
     }
@@ -894,17 +927,19 @@ static core_err normal_eq_pass(fit_state *st, const float v[FIT_PARAMS_MAX], uin
     uint32_t rows = 0; // the scan side's points in the least squares (capped ones too: they count in its mean)
     for (uint32_t j = 0; j < sel.n; j += sel.stride) {
         float l[3], ly, lz;
-        if (!ls_local(&sel, &f, &ps, bn, sel.idx[j], l, &ly, &lz)) continue;
+        if (!ls_local(&sel, &f, &ps, bn, sel.idx[j] & ~FIT_LS_IN_FOOT, l, &ly, &lz)) continue;
         // Bend weights at l[0], for the Jacobian only.
         float w1 = l[0] * (l[0] - half_len) / L2, w3 = l[0] * (l[0] + half_len) / L2;
-        float zl = hs * lz;
-        if (zl > foot_lo && zl < foot_hi && fm_absf(ly) < foot_y) continue;
-        rows++;
         float r, gy, gz; // the residual (signed for the weighted one) and its gradient in (ly, lz)
         if (weighted) {
+            if (sel.listed && (sel.idx[j] & FIT_LS_IN_FOOT)) continue; // footprint_term's band
             r = ls_residual(st, &st->ps, ly, lz, &gy, &gz);
+            if (!sel.listed && in_foot_band(hs, foot_lo, foot_hi, foot_y, ly, foot_height(lz, r, gz))) continue;
+            rows++;
             if (!(fm_absf(r) < lim)) continue; // capped (constant)
         } else {
+            if (in_foot_band(hs, foot_lo, foot_hi, foot_y, ly, lz)) continue;
+            rows++;
             uint32_t where;
             float cy, cz;
             r = profile_nearest(&st->ps, ly, lz, lim, &where);
@@ -995,11 +1030,17 @@ float fit_profile_height_at(const fit_profile *pf, float y) {
 // distance for isotropic noise), for fit_footprint_residual_stats; *base when it lies on the flat base,
 // where the model is exact and r is the noise alone. False when it is not in the least squares.
 static bool stats_residual(const fit_state *st, const noise_band *nb, uint32_t i, float *r, bool *base) {
-    float ly, lz, gy, gz, d = nb->cap;
+    float l[3], ly = 0.0f, lz = 0.0f, gy, gz, d = nb->cap;
     *r = 0.0f;
-    bool used = band_local(st, nb, i, &ly, &lz);
-    if (used && st->ls_eps < 1.0f) *r = ls_residual(st, &st->ps, ly, lz, &gy, &gz), d = fm_absf(*r);
-    else if (used) d = profile_distance(st, ly, lz, nb->cap), *r = lz >= fit_profile_height_at(&st->ps, ly) ? d : -d;
+    if (st->ls_eps < 1.0f) { // the weighted least squares' band: by the foot's height (foot_height)
+        if (footprint_local(&nb->f, nb->ps, st->scan, i, l, &ly, &lz)) {
+            float rw = ls_residual(st, &st->ps, ly, lz, &gy, &gz);
+            if (!in_foot_band(nb->hs, nb->foot_lo, nb->foot_hi, nb->foot_y, ly, foot_height(lz, rw, gz)))
+                *r = rw, d = fm_absf(rw);
+        }
+    } else if (band_local(st, nb, i, &ly, &lz)) {
+        d = profile_distance(st, ly, lz, nb->cap), *r = lz >= fit_profile_height_at(&st->ps, ly) ? d : -d;
+    }
     *base = ly <= st->ps.flat_lo || ly >= st->ps.flat_hi;
     return d < nb->cap;
 }
