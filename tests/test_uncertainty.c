@@ -7,20 +7,23 @@
 //   residual variance for every point gave the probe's w 0.80, its flanks carrying less of the
 //   vertical noise than the base: fit_cov.c's sandwich, 0.96-0.99; with the weighted residuals below
 //   probe h 0.87, w 0.96, laser h 1.04, w 1.01). Mean error within 3 standard errors or 0.1 %: met by
-//   w on both scanners (probe -1.2 se, -3.3 with plain orthogonal residuals; laser +2.3 se),
-//   asserted. NOT met, asserted at the present state so that a regression shows: h on both scanners
-//   (+0.33 % probe, +0.28 % laser, 9-12 se), now the template family's own misfit of a clean cosine
-//   (noise-free +0.23-0.27 %: tests/test_profile_bias.c's work). The fits' noise shape (eps, below)
-//   is asserted where the scanners' noise puts it.
+//   h and w on both scanners, asserted (probe h +0.05 %, 1.8 se, w -0.02 %; laser h +0.05 %, 1.5 se,
+//   w +0.03 %; h was +0.33 % and +0.28 % before the profile family measured a clean cosine). The
+//   fits' noise shape (eps, below) is asserted where the scanners' noise puts it.
+// - The weighted least squares' foot band (fit_cost.c's foot_height) takes a point by the height of
+//   its foot on the profile along the noise, not by its own height: by its own, a point just outside
+//   the band's edge stayed in more often when its noise pushed it away from the band, so the kept
+//   points there leaned outwards (bench_uncertainty's 100 seeds: probe 0.05 mm w +0.146 %, 4.4 se ->
+//   +0.027 %; laser 0.2 mm w +0.471 %, 3.1 se -> +0.237 %, 1.5 se, its noise part +0.518 % -> +0.285 %).
 // - The noise's own part (calib_noise_run: each seed fitted noise-free and at 0.2 mm, so the family's
 //   misfit cancels in each pair), gate lines printed, asserted on both scanners for h and w. Plain
 //   orthogonal residuals read h high by it, growing with sigma^2 (probe +0.99 %, 8 se; laser +0.43 %,
 //   4.7 se): noise along z reaches a flank's orthogonal distance by cos^2 of its slope, so the least
 //   squares bought noise away by steepening. fit_cost.c's weighted residual (the height over the
 //   profile over sqrt(1 + eps g'^2), eps the noise's across-to-along variance estimated from the scan)
-//   leaves probe h +0.29 % (2.5 se), w -0.24 % (1.5 se); laser h +0.17 % (1.9 se), w +0.51 % (2.4 se;
-//   +0.32 % with orthogonal residuals: the laser's noise, along the camera ray, differs between the
-//   lit flanks, which one eps does not describe).
+//   leaves probe h +0.26 % (2.2 se), w -0.33 % (1.9 se); laser h +0.20 % (1.9 se), w +0.34 % (1.4 se;
+//   +0.51 % before the foot band's foot_height; +0.32 % with orthogonal residuals: the laser's noise,
+//   along the camera ray, differs between the lit flanks, which one eps does not describe).
 //   The laser's w (bench_uncertainty, 0.2 mm: the noise's part +0.54 %, 3.5 se, on its 100 seeds; +0.30 %, 2.6 se,
 //   median +0.31 %, on 256), measured with the noise-free scan's points plus parts of their noise: the noise along
 //   the ridge alone moves w by +0.03 %, along the normal alone +0.22 %, across it alone +0.37 %, across and along
@@ -73,8 +76,8 @@ static void calibrated(synth_scanner scanner, const char *label, double grid, do
     else CHECK(v.w_bias_ok);
 }
 
-static void touch_probe_calibrated(void) { calibrated(SYNTH_SCANNER_CMM, "probe", 0.5, 0.004, 0.0, 0.02, 0.15); }
-static void laser_calibrated(void) { calibrated(SYNTH_SCANNER_LASER, "laser", 0.3, 0.0032, 0.0, 0.45, 0.9); }
+static void touch_probe_calibrated(void) { calibrated(SYNTH_SCANNER_CMM, "probe", 0.5, 0.0, 0.0, 0.02, 0.15); }
+static void laser_calibrated(void) { calibrated(SYNTH_SCANNER_LASER, "laser", 0.3, 0.0, 0.0, 0.45, 0.9); }
 
 // The noise's own part of the mean error at 0.2 mm, paired with the noise-free fits: the issue's
 // figure (3 standard errors or 0.1 %) for h and w.
