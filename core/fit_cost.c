@@ -449,6 +449,7 @@ static inline bool ls_local(const ls_select *sel, const footprint_frame *f, cons
 // the crest height nor the FWHM depends on it; base, flanks and crest remain. Only beside the feature
 // (across offset under *across, the base zone's inner edge): on a curved or tilted base, base points
 // at those heights are base, and leaving them out let a pose that lifts them into the band hide them.
+// The weighted least squares judges a point by its foot's height (foot_height), the others by its own.
 static void foot_band(const fit_state *st, const float v[FIT_PARAMS_MAX], float *hs, float *lo, float *hi,
                       float *across) {
     float ha = fm_absf(v[FIT_H]);

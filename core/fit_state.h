@@ -242,7 +242,8 @@ typedef struct fit_state {
     // evaluation (fit_footprint_noise_shape): the least squares' gradient weights (1: isotropic, none).
     float ls_eps;
     // Those points in footprint-list order, ls_idx[0..ls_ref) (taken at stride ls_stride), while ls_list:
-    // until the footprint list is gathered again (fit_cost.c).
+    // until the footprint list is gathered again (fit_cost.c); with eps < 1 the top bit marks the points
+    // that first evaluation left in the foot band (FIT_LS_IN_FOOT).
     bool ls_list;
     uint32_t ls_stride;
     fit_minimiser mn;
