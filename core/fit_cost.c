@@ -639,6 +639,18 @@ static void noise_shape(fit_state *st, const pose *ps, const float v[FIT_PARAMS_
     st->ls_eps = fm_clampf(at0 / at1, FIT_LS_EPS_MIN, 1.0f);
 }
 
+// The stride through the footprint list at which the M stages' guard visits about nsub of the
+// subset's sub_n points (the stage's scan fraction, fit_strategy.c), rounded: sub_n / nsub, rounded
+// down, made a fraction of 0.5 visit every point (2,131 subset points, nsub 1,066: stride 1, not 2)
+// and 0.25 a third, at the guard's full cost per evaluation (callgrind fit_begin+fit_step, corpus
+// seed 7 coverage/20: 187.9 -> 113.6 M). The surface stages' least squares keeps sub_n / nsub: it is
+// the measurement, and its point set is the stage's (ls_select).
+static uint32_t guard_stride(const fit_state *st, uint32_t nsub) {
+    if (nsub == 0u) return 1u;
+    uint32_t stride = (st->sub_n + nsub / 2u) / nsub;
+    return stride ? stride : 1u;
+}
+
 // Footprint residuals of T(v) at pose ps: over the listed subset points lying under the template
 // (|x| <= len/2, |y - bend| <= a/2), every `stride`-th, the orthogonal (y, z) distance to the profile,
 // capped at `cap`; the mean of d (squared = false) or d^2 (true), and the count. A template with no
@@ -660,7 +672,7 @@ static float footprint_term(fit_state *st, const pose *ps, const float v[FIT_PAR
     const bool record = surface_ls && st->ls_ref == 0u; // the stage's first evaluation lists its points
     if (record) noise_shape(st, ps, v);                  // the stage's weights, fixed with its points
     ls_select sel;
-    ls_select_of(st, st->sub_n / (nsub ? nsub : 1u), &sel);
+    ls_select_of(st, surface_ls ? st->sub_n / (nsub ? nsub : 1u) : guard_stride(st, nsub), &sel);
     if (!surface_ls) sel.fixed = sel.listed = false, sel.idx = st->fp_idx, sel.n = st->fp_n;
     const bool weighted = surface_ls && st->ls_eps < 1.0f;
     for (uint32_t j = 0; j < sel.n; j += sel.stride) {
