@@ -88,6 +88,23 @@ static void thin_flank_occluded_or_claimed(void) {
     CHECK(reason_has(&in, "points of another feature"));
 }
 
+// Both flanks counted in the footprint, but one's column lies mostly in another candidate's band: seed
+// 11's neg_step/8 (a 0.31 mm step) under a fit ending a little differently kept 29 footprint points on
+// that flank against 180 (over the 0.15 share), with 313 of the column's 372 subset points in the
+// groove's band on the step's low side; refused. A ridge beside a neighbour 1.5 w away, whose band
+// takes a third of the flank's column (the most any corpus success showed), is reported.
+static void flank_in_another_band_refused(void) {
+    no_ridge_in in = clean_ridge();
+    in.ev.zone[1] = 29, in.ev.zone[3] = 180;
+    in.ev.flank_column[0] = 372, in.ev.flank_column[1] = 375;
+    in.ev.flank_claimed[0] = 313;
+    CHECK(reason_has(&in, "points of another feature"));
+    in.ev.flank_claimed[0] = 124; // a third
+    CHECK(fit_no_ridge_reason(&in) == NULL);
+    in.ev.flank_claimed[0] = 0, in.ev.flank_claimed[1] = 190; // just over half, on the other side
+    CHECK(reason_has(&in, "points of another feature"));
+}
+
 // The share of the footprint's variance the feature leaves, beyond the noise. Seed 17's neg_step/6, a
 // 0.64 mm step under 0.03 mm noise, came back as h 0.36 w 4.7: its template, tilted and bent to join
 // the two levels, left 0.34 of the variance (the plain share passes under 0.5), 0.30 of its part beyond
@@ -120,5 +137,6 @@ int main(void) {
     RUN(template_leaning_on_base_refused);
     RUN(thin_flank_occluded_or_claimed);
     RUN(step_edge_explains_too_little_beyond_noise);
+    RUN(flank_in_another_band_refused);
     CHECK_EXIT();
 }

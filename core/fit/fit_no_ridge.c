@@ -11,6 +11,7 @@
                                     // of its part beyond the noise
 #define FIT_ZONE_POINTS_MIN 3u   // nor one missing a flank or a base side (points in each zone, at least)
 #define FIT_ZONE_SHARE_MIN 0.15f // and at least this share of the same zone on the other side
+#define FIT_FLANK_CLAIMED_MAX 0.5f // nor one a flank of which lies mostly in another candidate's band
 #define FIT_LEVEL_K 3.0f         // base sides level: within this many noise sigmas (or FIT_LEVEL_H of |h|)
 #define FIT_LEVEL_H 0.1f
 #define FIT_STEP_H 0.5f          // base sides differing by this fraction of |h| (plus the noise): a step
@@ -43,6 +44,17 @@ static bool thin_flank_unseen(const fit_evidence *ev) {
 // on both sides; and some base beside it.
 static const char *shape_reason(const no_ridge_in *in) {
     const fit_evidence *ev = &in->ev;
+    // A flank over which another candidate's band holds most of the scan's points is that feature's (the
+    // low side of a step, read as a groove beside this "ridge"), however many points the footprint still
+    // counts there: the count left out of the band decided it alone, so a fit ending a little
+    // differently (a flank of 29 points against 180 where another ending had 26) passed. A ridge beside
+    // its neighbours, 1.5 w apart, shares a third of a flank's column at most in the corpus; a step's
+    // edge 84-96 %.
+    for (uint32_t k = 0; k < 2u; k++)
+        if (ev->flank_column[k] >= FIT_ZONE_POINTS_MIN &&
+            (float)ev->flank_claimed[k] > FIT_FLANK_CLAIMED_MAX * (float)ev->flank_column[k])
+            return "no ridge shape: one flank is missing where the scan has points of another feature (a step or an "
+                   "edge beside it; crop the scan to the feature, or give --start)";
     uint32_t flank_most = ev->zone[1] > ev->zone[3] ? ev->zone[1] : ev->zone[3];
     bool flanks = true;
     for (uint32_t k = 1; k < 4u; k += 2u)
