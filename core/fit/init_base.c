@@ -244,6 +244,81 @@ static float best_offset(fit_state *st, const float n[3], uint32_t np, float *of
     return best;
 }
 
+// The scan's outline: the subset points whose radius from the middle of the in-plane range, each axis
+// scaled by its half range, is among the largest FIT_OUTLINE_SHARE (a box crop's corners, an
+// ellipse's rim), copied like lqs_points' (at a stride, FIT_LMEDS_POINTS at most); their count. The
+// radii go to sub_c (free here: the refits' flags are spent).
+#define FIT_OUTLINE_SHARE 0.25f
+static uint32_t outline_points(fit_state *st) {
+    const bins *b = st->scan;
+    float lo[2] = {FIT_COST_INFEASIBLE, FIT_COST_INFEASIBLE}, hi[2] = {-FIT_COST_INFEASIBLE, -FIT_COST_INFEASIBLE};
+    for (uint32_t j = 0; j < st->sub_n; j++) {
+        lo[0] = fm_minf(lo[0], st->sub_u[j]), hi[0] = fm_maxf(hi[0], st->sub_u[j]);
+        lo[1] = fm_minf(lo[1], st->sub_v[j]), hi[1] = fm_maxf(hi[1], st->sub_v[j]);
+    }
+    float iu = 2.0f / fm_maxf(hi[0] - lo[0], 1e-6f * st->extent), iv = 2.0f / fm_maxf(hi[1] - lo[1], 1e-6f * st->extent);
+    for (uint32_t j = 0; j < st->sub_n; j++) {
+        float a = (st->sub_u[j] - 0.5f * (lo[0] + hi[0])) * iu, c = (st->sub_v[j] - 0.5f * (lo[1] + hi[1])) * iv;
+        st->sub_c[j] = a * a + c * c;
+        st->wx[j] = st->sub_c[j];
+    }
+    uint32_t ring = (uint32_t)(FIT_OUTLINE_SHARE * (float)st->sub_n);
+    float r2 = select_nth(st->wx, st->sub_n, st->sub_n - 1u - ring);
+    uint32_t stride = (ring + FIT_LMEDS_POINTS - 1u) / FIT_LMEDS_POINTS, n = 0, seen = 0;
+    for (uint32_t j = 0; j < st->sub_n && n < FIT_LMEDS_POINTS; j++) {
+        if (!(st->sub_c[j] > r2) || seen++ % stride != 0u) continue;
+        uint32_t i = st->sub_idx[j];
+        st->wy[n] = b->x[i], st->wz[n] = b->y[i], st->wx[n] = b->z[i];
+        n++;
+    }
+    return n;
+}
+
+// The trial points (lqs_points, np of them) more than band above and below the plane (unit normal n,
+// offset off): the smaller count.
+static uint32_t minority_side(const fit_state *st, uint32_t np, const float n[3], float off, float band) {
+    uint32_t above = 0, below = 0;
+    for (uint32_t j = 0; j < np; j++) {
+        float d = st->wy[j] * n[0] + st->wz[j] * n[1] + st->wx[j] * n[2] - off;
+        above += d > band ? 1u : 0u;
+        below += d < -band ? 1u : 0u;
+    }
+    return above < below ? above : below;
+}
+
+// The base stands on the scan's outline. In a tight crop the feature's top (or, seen by a ball tip
+// whose contacts crowd on its convex edges, a flank) can hold more points than the narrow strips of
+// base beside it, and a gaussian's or a spline's flanks leave no flat quarter at all: the quantile
+// then takes a plane on the feature. The alternatives: the normals found (n_alt[0], n_alt[1]), each
+// at the level that fits the outline best. One replaces the plane (normal n, offset *off, quantile
+// *q over the lqs_points) when it fits the outline FIT_OUTLINE_BETTER times better (squares: three
+// times in sigma) and the scan stands on one side of it (a ridge above, a groove below: at most
+// FIT_OUTLINE_OTHER of the points beyond its inlier band on the other side; a plane through a flank
+// has the crest on one side and the base on the other); of two, the one fitting the outline better.
+// On a region wider than its feature the base plane fits the outline already. Returns the normal
+// taken (NULL: none; *off, and *q as the outline's quantile: the base's own scatter).
+#define FIT_OUTLINE_BETTER 9.0f
+#define FIT_OUTLINE_OTHER 0.05f
+static const float *outline_plane(fit_state *st, const float n[3], float *off, float *q, const float *const n_alt[2]) {
+    float p0[3], off_a[2], q_ring[2];
+    for (uint32_t k = 0; k < 3u; k++) p0[k] = *off * n[k];
+    uint32_t nr = outline_points(st);
+    if (nr < FIT_MIN_POINTS) return 0;
+    float q_cur = quantile_of_squares(st, nr, p0, n, FIT_COST_INFEASIBLE);
+    for (uint32_t a = 0; a < 2u; a++) q_ring[a] = best_offset(st, n_alt[a], nr, &off_a[a]);
+    uint32_t np = lqs_points(st);
+    const float *taken = 0;
+    float best = q_cur / FIT_OUTLINE_BETTER;
+    for (uint32_t a = 0; a < 2u; a++) {
+        if (!(q_ring[a] < best)) continue;
+        float band = inlier_band(st, fm_sqrtf(q_ring[a]) / FIT_LQS_SIGMA);
+        if ((float)minority_side(st, np, n_alt[a], off_a[a], band) > FIT_OUTLINE_OTHER * (float)np) continue;
+        best = q_ring[a], taken = n_alt[a];
+        *off = off_a[a], *q = q_ring[a];
+    }
+    return taken;
+}
+
 core_err base_plane_robust(fit_state *st) {
     fit_lqs s;
     base_lqs_start(&s);
@@ -271,10 +346,16 @@ core_err base_plane_refine(fit_state *st, const fit_lqs *s) {
     float found_off, pca_off, found_n[3] = {st->plane_n[0], st->plane_n[1], st->plane_n[2]};
     float found_q = best_offset(st, found_n, np, &found_off);
     float pca_q = best_offset(st, pca_n, np, &pca_off);
-    if (pca_q < found_q) {
-        frame_from_normal(st, pca_n, pca_off);
+    const float *n = found_n;
+    float off = found_off, q = found_q;
+    if (pca_q < found_q) n = pca_n, off = pca_off, q = pca_q;
+    const float *const alt[2] = {found_n, pca_n};
+    const float *moved = outline_plane(st, n, &off, &q, alt);
+    if (moved) n = moved;
+    if (pca_q < found_q || moved) {
+        frame_from_normal(st, n, off);
         base_project_subset(st);
-        sig = fm_sqrtf(pca_q) / FIT_LQS_SIGMA;
+        sig = fm_sqrtf(q) / FIT_LQS_SIGMA;
     }
     st->noise_plane = sig;
     return CORE_OK;
@@ -562,6 +643,25 @@ static uint32_t within(const fit_state *st, const float q[6], float band, const 
     return n;
 }
 
+// A base quadric extends the robust plane, it does not replace it: the plane's inliers (the masked
+// points within its inlier band: the flattest quarter of the scan at least, base on any scan the
+// plane found) lie on the base, and the base quadric keeps at least FIT_PLANE_KEPT of them within its
+// own band. In a tight crop the base is two narrow strips beside the feature, and a quadric that
+// bends over the feature (its curvature about 2 h over the crop's half width squared) meets more
+// points than the flat base yet crosses those strips; a curved base's quadric runs through them.
+// sub_h holds the heights above the plane (base_project_subset).
+#define FIT_PLANE_KEPT 0.5f
+static bool keeps_plane(const fit_state *st, const float q[6], float sg, const float *mask) {
+    float plane_band = inlier_band(st, st->noise_plane), band = inlier_band(st, sg);
+    uint32_t in_plane = 0, kept = 0;
+    for (uint32_t j = 0; j < st->sub_n; j++) {
+        if (!(mask[j] > 0.0f) || !(fm_absf(st->sub_h[j]) <= plane_band)) continue;
+        in_plane++;
+        kept += fm_absf(st->sub_h[j] - base_quad_at(q, st->sub_u[j], st->sub_v[j])) <= band ? 1u : 0u;
+    }
+    return (float)kept >= FIT_PLANE_KEPT * (float)in_plane;
+}
+
 bool base_quadric_robust(fit_state *st, float q[6], float *sigma) {
     float *mask = st->wy; // the prior mask, kept while sub_c holds the weights
     float *res = st->wz;  // the residuals to the current quadric
@@ -578,7 +678,7 @@ bool base_quadric_robust(fit_state *st, float q[6], float *sigma) {
     for (uint32_t k = 0; k < 6u; k++) q_wide[k] = q[k];
     bool wide = s_wide > FIT_WIDE_START * sg;
     float s_start = sg;
-    bool fitted = reweight(st, q, &sg, mask, res);
+    bool fitted = reweight(st, q, &sg, mask, res) && keeps_plane(st, q, sg, mask);
     // The robust plane's scale is that of the flattest quarter of the scan: on a curved base whose sag
     // exceeds the ridge the rest of the base lies beyond every weight and the reweighting stays on that
     // quarter. Started from the scale of all the residuals it takes the whole base and narrows to its
@@ -588,7 +688,7 @@ bool base_quadric_robust(fit_state *st, float q[6], float *sigma) {
     if (wide) {
         residuals(st, q_wide, res);
         q_res = false;
-        if (reweight_graduated(st, q_wide, &s_wide, s_start, mask, res)) {
+        if (reweight_graduated(st, q_wide, &s_wide, s_start, mask, res) && keeps_plane(st, q_wide, s_wide, mask)) {
             float band = FIT_LMEDS_K * fm_minf(sg, s_wide);
             if (!fitted || within(st, q_wide, band, mask) > within(st, q, band, mask)) {
                 for (uint32_t k = 0; k < 6u; k++) q[k] = q_wide[k];
