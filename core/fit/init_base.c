@@ -246,8 +246,8 @@ static float best_offset(fit_state *st, const float n[3], uint32_t np, float *of
 
 // The scan's outline: the subset points whose radius from the middle of the in-plane range, each axis
 // scaled by its half range, is among the largest FIT_OUTLINE_SHARE (a box crop's corners, an
-// ellipse's rim), copied like lqs_points' (at a stride, FIT_LMEDS_POINTS at most); their count. The
-// radii go to sub_c (free here: the refits' flags are spent).
+// ellipse's rim), copied like lqs_points' (at a stride, FIT_LMEDS_POINTS at most); their count. All
+// of them flagged in sub_c (free here: the refits' flags are spent).
 #define FIT_OUTLINE_SHARE 0.25f
 static uint32_t outline_points(fit_state *st) {
     const bins *b = st->scan;
@@ -271,6 +271,7 @@ static uint32_t outline_points(fit_state *st) {
         st->wy[n] = b->x[i], st->wz[n] = b->y[i], st->wx[n] = b->z[i];
         n++;
     }
+    for (uint32_t j = 0; j < st->sub_n; j++) st->sub_c[j] = st->sub_c[j] > r2 ? 1.0f : 0.0f;
     return n;
 }
 
@@ -319,6 +320,21 @@ static const float *outline_plane(fit_state *st, const float n[3], float *off, f
     return taken;
 }
 
+// The outline's plane fitted to the outline itself: the PCA of the outline points (flagged in sub_c by
+// outline_points) within band of the current plane (sub_h), whose normal the two narrow strips of a
+// tight crop's base set better than the whole scan's principal plane or a flank's; kept unless it
+// turns by more than the refits allow (too few points, or all on one strip).
+static void outline_refit(fit_state *st, float band) {
+    float keep_n[3] = {st->plane_n[0], st->plane_n[1], st->plane_n[2]};
+    float keep_c[3] = {st->centroid[0], st->centroid[1], st->centroid[2]};
+    for (uint32_t j = 0; j < st->sub_n; j++) st->sub_c[j] = st->sub_c[j] > 0.0f && fm_absf(st->sub_h[j]) <= band ? 1.0f : 0.0f;
+    if (base_pca_frame(st, true) != CORE_OK || fm_absf(vec3_dot(st->plane_n, keep_n)) < FIT_REFIT_COS) {
+        for (uint32_t k = 0; k < 3u; k++) st->centroid[k] = keep_c[k];
+        frame_from_normal(st, keep_n, vec3_dot(keep_c, keep_n));
+    }
+    base_project_subset(st);
+}
+
 core_err base_plane_robust(fit_state *st) {
     fit_lqs s;
     base_lqs_start(&s);
@@ -357,6 +373,7 @@ core_err base_plane_refine(fit_state *st, const fit_lqs *s) {
         base_project_subset(st);
         sig = fm_sqrtf(q) / FIT_LQS_SIGMA;
     }
+    if (moved) outline_refit(st, inlier_band(st, sig));
     st->noise_plane = sig;
     return CORE_OK;
 }
