@@ -1,11 +1,12 @@
-// A start as tall as the scan is not fitted (core/fit.c, start_as_tall). Seed 11's coverage/29 is a
-// tight crop (the base 2.5-3 w across) whose candidate stands on a normal across the scan: the start's
-// height is the scan's width, about twice what the scan's height span allows. Fitted, it ended refused
-// after 883 evaluations (1.32 G instructions, 68 % of it in footprint residuals of points far from the
-// template); now it is refused at the cost of the final measures alone. Tall and narrow ribs that stand
-// on the scan's own normal are fitted as before. (coverage/11, refused the same way on x86-64, is not
-// asserted: on armhf its initialisation's rounding picks another candidate, which measures the ridge
-// right, h 1.030 for 1.019 and w 1.341 for 1.367, so its verdict is not the same on every target.)
+// A start as tall as the scan is not fitted (core/fit.c, start_as_tall). Seed 11's coverage/29, a
+// tight crop (the base 2.5-3 w across), was where it showed: its robust plane lay on the gaussian's
+// flank, the candidate stood on a normal across the scan and its start height was the scan's width,
+// about twice what the scan's height span allows; fitted, it ended refused after 883 evaluations
+// (1.32 G instructions), and with start_as_tall it was refused at the cost of the final measures.
+// Since the base plane stands on the scan's outline (core/fit/init_base.c, outline_plane) its start
+// is upright and it is fitted: asserted here, with the limit itself, and tall and narrow ribs that
+// stand on the scan's own normal fitted as before. (On armhf coverage/11's initialisation once
+// rounded to another candidate than x86-64's; its verdict is not asserted.)
 #include "tests/check.h"            // RUN, CHECK
 #include "tests/fit_harness.h"      // fh_fit_corpus_case, fh_compare
 #include "core/fit/fit_no_ridge.h"  // fit_as_tall_as_scan
@@ -22,14 +23,16 @@ static void tall_limit(void) {
     CHECK(!fit_as_tall_as_scan(-2.44f, 1.6f, 0.05f));
 }
 
-static void sideways_start_refused_unfitted(void) {
+static void tight_crop_start_upright(void) {
     fit_result r;
     synth_truth t;
     int st = fh_fit_corpus_case("coverage/29", 11u, &t, &r);
-    printf("  coverage/29: %u evaluations, %s\n", r.evaluations, r.no_ridge_why ? r.no_ridge_why : "(reported)");
-    CHECK(st == CORE_ERR_NO_RIDGE);
-    CHECK(r.stop == FIT_STOP_NO_RIDGE);
-    CHECK(r.evaluations <= FINAL_EVALS_MAX);
+    fh_err e = fh_compare(&r, &t);
+    printf("  coverage/29: %u evaluations, normal %.2f deg, h %.4f / %.4f %s\n", r.evaluations, e.normal_deg, r.h, t.h,
+           r.no_ridge_why ? r.no_ridge_why : "(reported)");
+    CHECK(st == CORE_OK);
+    CHECK(r.evaluations > FINAL_EVALS_MAX);
+    CHECK(e.normal_deg <= 10.0);
 }
 
 static void tall_ribs_still_fitted(void) {
@@ -48,7 +51,7 @@ static void tall_ribs_still_fitted(void) {
 
 int main(void) {
     RUN(tall_limit);
-    RUN(sideways_start_refused_unfitted);
+    RUN(tight_crop_start_upright);
     RUN(tall_ribs_still_fitted);
     CHECK_EXIT();
 }

@@ -17,7 +17,7 @@
 #include "tests/fit_harness.h" // fh_load, fh_config, fh_run, fh_compare
 
 #define SCENES 40u
-#define MEASURED_MIN 37u // of SCENES (38 on x86-64, one of slack for another target's rounding); main (4b3ecc3): 34
+#define MEASURED_MIN 38u // of SCENES (39 on x86-64, one of slack for another target's rounding); main (4b3ecc3): 34
 
 // The test's own stream (a 64-bit LCG: the same scenes on every machine), uniform in [lo, hi).
 static uint64_t rng = 0x7419c0ffeeULL;

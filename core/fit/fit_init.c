@@ -31,6 +31,13 @@ core_err fit_init_scale(fit_state *st) { return scale_measure(st); }
 // candidates' bands left out, the robust plane).
 static float fit_base(fit_state *st, const profile_geom *g) {
     base_project_subset(st);
+    if (st->base_on_outline) {
+        // The base is seen only at the rim (a tight crop): a quadric's curvature there would be
+        // extrapolated under the feature, where no base point holds it, and bends with the feature.
+        for (uint32_t k = 0; k < 6u; k++) st->quad[k] = 0.0f;
+        st->quad_sigma = st->noise_plane;
+        return st->noise_plane;
+    }
     bool feature[FIT_CANDIDATES_MAX];
     for (uint32_t i = 0; i < st->cand_n; i++) feature[i] = cand_is_feature(st, i); // a noise extreme keeps its base
     for (uint32_t j = 0; j < st->sub_n; j++) {

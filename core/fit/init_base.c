@@ -374,6 +374,7 @@ core_err base_plane_refine(fit_state *st, const fit_lqs *s) {
         sig = fm_sqrtf(q) / FIT_LQS_SIGMA;
     }
     if (moved) outline_refit(st, inlier_band(st, sig));
+    st->base_on_outline = moved != 0;
     st->noise_plane = sig;
     return CORE_OK;
 }
