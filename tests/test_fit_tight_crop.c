@@ -10,8 +10,8 @@
 // the base strips beside it). Each is fitted by AUTO and judged with the corpus's tolerances (h 10 %,
 // w 15 %, axis within 0.3 w, direction 5 deg, normal 10 deg). On main (4b3ecc3) 34 of the 40 were
 // measured (every failure on the touch probe: the robust plane on a trapezoid's top or on a flank,
-// then refused); with the outline's plane 38. The two left (a b-spline whose fit stands off the
-// data, a trapezoid whose plane is still a flank's) are counted, not hidden.
+// then refused); with the outline's plane and no quadric bent under the feature 39. The one left (a
+// trapezoid of w/h 1.47 whose plane is still a flank's) is counted, not hidden.
 #include <math.h>              // fabs
 #include "tests/check.h"       // RUN, CHECK
 #include "tests/fit_harness.h" // fh_load, fh_config, fh_run, fh_compare

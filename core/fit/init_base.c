@@ -246,9 +246,11 @@ static float best_offset(fit_state *st, const float n[3], uint32_t np, float *of
 
 // The scan's outline: the subset points whose radius from the middle of the in-plane range, each axis
 // scaled by its half range, is among the largest FIT_OUTLINE_SHARE (a box crop's corners, an
-// ellipse's rim), copied like lqs_points' (at a stride, FIT_LMEDS_POINTS at most); their count. All
+// ellipse's rim), copied like lqs_points' (at a stride, FIT_OUTLINE_POINTS at most: the outline's
+// level and flatness need no more, and every scan pays for them); their count. All
 // of them flagged in sub_c (free here: the refits' flags are spent).
 #define FIT_OUTLINE_SHARE 0.25f
+#define FIT_OUTLINE_POINTS 256u
 static uint32_t outline_points(fit_state *st) {
     const bins *b = st->scan;
     float lo[2] = {FIT_COST_INFEASIBLE, FIT_COST_INFEASIBLE}, hi[2] = {-FIT_COST_INFEASIBLE, -FIT_COST_INFEASIBLE};
@@ -264,8 +266,8 @@ static uint32_t outline_points(fit_state *st) {
     }
     uint32_t ring = (uint32_t)(FIT_OUTLINE_SHARE * (float)st->sub_n);
     float r2 = select_nth(st->wx, st->sub_n, st->sub_n - 1u - ring);
-    uint32_t stride = (ring + FIT_LMEDS_POINTS - 1u) / FIT_LMEDS_POINTS, n = 0, seen = 0;
-    for (uint32_t j = 0; j < st->sub_n && n < FIT_LMEDS_POINTS; j++) {
+    uint32_t stride = (ring + FIT_OUTLINE_POINTS - 1u) / FIT_OUTLINE_POINTS, n = 0, seen = 0;
+    for (uint32_t j = 0; j < st->sub_n && n < FIT_OUTLINE_POINTS; j++) {
         if (!(st->sub_c[j] > r2) || seen++ % stride != 0u) continue;
         uint32_t i = st->sub_idx[j];
         st->wy[n] = b->x[i], st->wz[n] = b->y[i], st->wx[n] = b->z[i];
@@ -295,10 +297,16 @@ static uint32_t minority_side(const fit_state *st, uint32_t np, const float n[3]
 // *q over the lqs_points) when it fits the outline FIT_OUTLINE_BETTER times better (squares: three
 // times in sigma) and the scan stands on one side of it (a ridge above, a groove below: at most
 // FIT_OUTLINE_OTHER of the points beyond its inlier band on the other side; a plane through a flank
-// has the crest on one side and the base on the other); of two, the one fitting the outline better.
-// On a region wider than its feature the base plane fits the outline already. Returns the normal
+// has the crest on one side and the base on the other), and the outline is flat: its scatter about
+// that plane under FIT_OUTLINE_SCATTER of the scan's height span (a curved base's outline bends by
+// its sag: corpus 4.6-13 %; a tight crop's base strips 0.5-2.1 %, a gaussian's tails the most). The
+// comparison counts a scatter under FIT_OUTLINE_NOISE_MIN spacings as that (a noise-free scan's
+// planes all fit to rounding). Of two, the one fitting the outline better. On a region wider than
+// its feature the base plane fits the outline already. Returns the normal
 // taken (NULL: none; *off, and *q as the outline's quantile: the base's own scatter).
 #define FIT_OUTLINE_BETTER 9.0f
+#define FIT_OUTLINE_NOISE_MIN 0.01f
+#define FIT_OUTLINE_SCATTER 0.03f
 #define FIT_OUTLINE_OTHER 0.05f
 static const float *outline_plane(fit_state *st, const float n[3], float *off, float *q, const float *const n_alt[2]) {
     float p0[3], off_a[2], q_ring[2];
@@ -310,9 +318,11 @@ static const float *outline_plane(fit_state *st, const float n[3], float *off, f
     uint32_t np = lqs_points(st);
     const float *taken = 0;
     float best = q_cur / FIT_OUTLINE_BETTER;
+    float floor = FIT_LQS_SIGMA * FIT_OUTLINE_NOISE_MIN * st->spacing;
     for (uint32_t a = 0; a < 2u; a++) {
-        if (!(q_ring[a] < best)) continue;
-        float band = inlier_band(st, fm_sqrtf(q_ring[a]) / FIT_LQS_SIGMA);
+        float sg = fm_sqrtf(q_ring[a]) / FIT_LQS_SIGMA;
+        if (!(fm_maxf(q_ring[a], floor * floor) < best) || !(sg <= FIT_OUTLINE_SCATTER * st->zspan)) continue;
+        float band = inlier_band(st, sg);
         if ((float)minority_side(st, np, n_alt[a], off_a[a], band) > FIT_OUTLINE_OTHER * (float)np) continue;
         best = q_ring[a], taken = n_alt[a];
         *off = off_a[a], *q = q_ring[a];
