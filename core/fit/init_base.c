@@ -76,7 +76,8 @@ static uint32_t lcg_next(uint32_t *state, uint32_t n) {
 // principal plane, which lies on its side when the feature is as tall as the region is wide. Then a
 // PCA over its inliers (|height| within FIT_LMEDS_K robust sigmas, the sigma from the quantile
 // itself), twice. PCA of everything is tilted by a ridge, by one-sided outliers and by the uneven
-// density of a laser scan; this is not. The principal plane then competes on the same quantile.
+// density of a laser scan; this is not. The principal plane then competes on the same quantile, and
+// the outline's level (outline_plane) last.
 #define FIT_LQS_QUANTILE 0.25f
 #define FIT_REFIT_COS 0.9f        // a refit turning the plane by more than 25 deg is refused
 #define FIT_LQS_SIGMA 0.3186f // the 25 % quantile of |r| for gaussian r, in sigmas

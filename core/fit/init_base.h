@@ -19,8 +19,10 @@ core_err base_pca_frame(fit_state *st, bool use_keep);
 // sub_u, sub_v, sub_h: the subset's plane coordinates and heights in the current frame.
 void base_project_subset(fit_state *st);
 // The base plane by least quantile of squares, then PCA of its inliers; the frame at entry (the scan's
-// principal plane, as init_scale leaves it) competes on the same quantile. Sets the frame (normal
-// towards +z) and noise_plane.
+// principal plane, as init_scale leaves it) competes on the same quantile, and either normal at the
+// level of the scan's outline replaces the plane where the outline is flat and the plane misses it
+// (a tight crop: the plane lay on the feature's top or a flank; base_on_outline set, else cleared).
+// Sets the frame (normal towards +z) and noise_plane.
 // @retval CORE_OK / CORE_ERR_DEGENERATE (no plane through the points)
 core_err base_plane_robust(fit_state *st);
 // The same in parts, so its trials can run a few per fit_step: base_lqs_start, then base_lqs_trials
@@ -41,7 +43,8 @@ bool base_fit_quadric(fit_state *st, float q[6]);
 // quadric), so other ridges, outliers and the feature's own points drop out by their residuals; and,
 // when the masked points' residuals to the start spread far wider than that scale (a curved base
 // the start covers a quarter of), also from that wider scale narrowed step by step: of the two the
-// surface with more points within 3 sigmas stays.
+// surface with more points within 3 sigmas stays; a surface that keeps less than half of the robust
+// plane's inliers (sub_h: the heights above the plane at entry) within its own band is none.
 // Out: q, and in *sigma the robust sigma of the inliers' residuals (floored at 1e-5 extent and at the
 // rounding noise). Leaves the weights in sub_c (wx, wy, wz as scratch). False (q, *sigma as they came)
 // when fewer than 32 points keep a weight or the system is singular.
