@@ -23,6 +23,9 @@
 #define FIT_COARSE_POINTS 2048u
 // The base quadric leaves out each candidate's band: this many of its widths either side of its axis.
 #define FIT_BAND_EXCLUDE 1.5f
+// On a base found on the scan's outline, the quadric beside the bands needs this share of the subset
+// (the corpus's tight crops leave 0-6 %, its curved bases whose outline took the plane 21-56 %).
+#define FIT_OUTLINE_BASE_SHARE 0.125f
 
 core_err fit_init_scale(fit_state *st) { return scale_measure(st); }
 
@@ -32,15 +35,9 @@ core_err fit_init_scale(fit_state *st) { return scale_measure(st); }
 // candidates' bands left out, the robust plane).
 static float fit_base(fit_state *st, const profile_geom *g) {
     base_project_subset(st);
-    if (st->base_on_outline) {
-        // The base is seen only at the rim (a tight crop): a quadric's curvature there would be
-        // extrapolated under the feature, where no base point holds it, and bends with the feature.
-        for (uint32_t k = 0; k < 6u; k++) st->quad[k] = 0.0f;
-        st->quad_sigma = st->noise_plane;
-        return st->noise_plane;
-    }
     bool feature[FIT_CANDIDATES_MAX];
     for (uint32_t i = 0; i < st->cand_n; i++) feature[i] = cand_is_feature(st, i); // a noise extreme keeps its base
+    uint32_t kept = 0;
     for (uint32_t j = 0; j < st->sub_n; j++) {
         bool keep = true;
         for (uint32_t i = 0; i < st->cand_n && keep; i++) {
@@ -49,6 +46,15 @@ static float fit_base(fit_state *st, const profile_geom *g) {
             keep = fm_absf(scan_across(st, g, j) - st->cand_across[i]) > excl;
         }
         st->sub_c[j] = keep ? 1.0f : 0.0f;
+        kept += keep ? 1u : 0u;
+    }
+    if (st->base_on_outline && (st->cand_n == 0u || (float)kept < FIT_OUTLINE_BASE_SHARE * (float)st->sub_n)) {
+        // The base is seen only at the rim (a tight crop): a quadric over every point bends with the
+        // feature, and one over the slivers the bands leave has its curvature from the feature's
+        // tails; the outline's plane stays.
+        for (uint32_t k = 0; k < 6u; k++) st->quad[k] = 0.0f;
+        st->quad_sigma = st->noise_plane;
+        return st->noise_plane;
     }
     // Started from the current base (the plane, then the first quadric) at its residual scale.
     float q[6], sigma = st->quad_sigma;
