@@ -230,10 +230,11 @@ static core_err refit_plane(fit_state *st, float off, float *sig) {
 
 // The offset (n . p) of the plane with unit normal n whose trial points' (lqs_points, np of them)
 // heights have the smallest FIT_LQS_QUANTILE quantile of squares, through one of FIT_OFFSET_TRIALS
-// subset points; that quantile returned, the offset in *off.
-static float best_offset(fit_state *st, const float n[3], uint32_t np, float *off) {
+// subset points, below bound (bound itself when none is: a trial that cannot get below it stops
+// early); that quantile returned, the offset in *off.
+static float best_offset_below(fit_state *st, const float n[3], uint32_t np, float bound, float *off) {
     const bins *b = st->scan;
-    float best = FIT_COST_INFEASIBLE;
+    float best = bound;
     uint32_t seed = 0x9E3779B9u;
     *off = 0.0f;
     for (uint32_t t = 0; t < FIT_OFFSET_TRIALS; t++) {
@@ -244,58 +245,41 @@ static float best_offset(fit_state *st, const float n[3], uint32_t np, float *of
     }
     return best;
 }
-
-// The scan's outline: the points whose radius from the middle of the in-plane range, each axis scaled
-// by its half range, is among the largest FIT_OUTLINE_SHARE (a box crop's corners, an ellipse's rim).
-// Found on every stride-th subset point (FIT_LMEDS_POINTS at most, as lqs_points: every scan pays for
-// this, and a level and a scatter need no more), those of the outline copied like lqs_points' (x in
-// wy, y in wz, z in wx); their count. The shape (middle, scales, radius^2 limit) goes to *o.
-#define FIT_OUTLINE_SHARE 0.25f
-typedef struct outline_shape {
-    float mid[2], inv[2], r2;
-} outline_shape;
-static float outline_r2(const fit_state *st, const outline_shape *o, uint32_t j) {
-    float a = (st->sub_u[j] - o->mid[0]) * o->inv[0], c = (st->sub_v[j] - o->mid[1]) * o->inv[1];
-    return a * a + c * c;
+static float best_offset(fit_state *st, const float n[3], uint32_t np, float *off) {
+    return best_offset_below(st, n, np, FIT_COST_INFEASIBLE, off);
 }
-static uint32_t outline_points(fit_state *st, outline_shape *o) {
+
+// The scan's outline: the subset points whose radius from the middle of the in-plane range, each axis
+// scaled by its half range, is among the largest FIT_OUTLINE_SHARE (a box crop's corners, an
+// ellipse's rim), copied like lqs_points' (at a stride, FIT_OUTLINE_POINTS at most: the outline's
+// level and flatness need no more, and every scan pays for them); their count. All
+// of them flagged in sub_c (free here: the refits' flags are spent).
+#define FIT_OUTLINE_SHARE 0.25f
+#define FIT_OUTLINE_POINTS 256u
+static uint32_t outline_points(fit_state *st) {
     const bins *b = st->scan;
-    uint32_t stride = (st->sub_n + FIT_LMEDS_POINTS - 1u) / FIT_LMEDS_POINTS, ns = 0, n = 0;
     float lo[2] = {FIT_COST_INFEASIBLE, FIT_COST_INFEASIBLE}, hi[2] = {-FIT_COST_INFEASIBLE, -FIT_COST_INFEASIBLE};
-    for (uint32_t j = 0; j < st->sub_n; j += stride) {
+    for (uint32_t j = 0; j < st->sub_n; j++) {
         lo[0] = fm_minf(lo[0], st->sub_u[j]), hi[0] = fm_maxf(hi[0], st->sub_u[j]);
         lo[1] = fm_minf(lo[1], st->sub_v[j]), hi[1] = fm_maxf(hi[1], st->sub_v[j]);
     }
-    for (uint32_t k = 0; k < 2u; k++)
-        o->mid[k] = 0.5f * (lo[k] + hi[k]), o->inv[k] = 2.0f / fm_maxf(hi[k] - lo[k], 1e-6f * st->extent);
-    for (uint32_t j = 0; j < st->sub_n; j += stride) st->wx[ns++] = outline_r2(st, o, j);
-    o->r2 = select_nth(st->wx, ns, ns - 1u - (uint32_t)(FIT_OUTLINE_SHARE * (float)ns));
-    for (uint32_t j = 0; j < st->sub_n; j += stride) {
-        if (!(outline_r2(st, o, j) > o->r2)) continue;
+    float iu = 2.0f / fm_maxf(hi[0] - lo[0], 1e-6f * st->extent), iv = 2.0f / fm_maxf(hi[1] - lo[1], 1e-6f * st->extent);
+    for (uint32_t j = 0; j < st->sub_n; j++) {
+        float a = (st->sub_u[j] - 0.5f * (lo[0] + hi[0])) * iu, c = (st->sub_v[j] - 0.5f * (lo[1] + hi[1])) * iv;
+        st->sub_c[j] = a * a + c * c;
+        st->wx[j] = st->sub_c[j];
+    }
+    uint32_t ring = (uint32_t)(FIT_OUTLINE_SHARE * (float)st->sub_n);
+    float r2 = select_nth(st->wx, st->sub_n, st->sub_n - 1u - ring);
+    uint32_t stride = (ring + FIT_OUTLINE_POINTS - 1u) / FIT_OUTLINE_POINTS, n = 0, seen = 0;
+    for (uint32_t j = 0; j < st->sub_n && n < FIT_OUTLINE_POINTS; j++) {
+        if (!(st->sub_c[j] > r2) || seen++ % stride != 0u) continue;
         uint32_t i = st->sub_idx[j];
         st->wy[n] = b->x[i], st->wz[n] = b->y[i], st->wx[n] = b->z[i];
         n++;
     }
+    for (uint32_t j = 0; j < st->sub_n; j++) st->sub_c[j] = st->sub_c[j] > r2 ? 1.0f : 0.0f;
     return n;
-}
-
-// The offset (n . p) of the plane with unit normal n through one of FIT_OUTLINE_OFFSET_TRIALS outline
-// points (outline_points, np of them) whose heights there have the smallest FIT_LQS_QUANTILE quantile
-// of squares below bound (bound itself when none is: a trial that cannot get below it stops early);
-// that quantile returned, the offset in *off (the outline is mostly base: at least one trial lies on
-// it, and as many as best_offset's, whose levels the quantile's minimum then settles).
-#define FIT_OUTLINE_OFFSET_TRIALS 64u
-static float outline_offset(fit_state *st, const float n[3], uint32_t np, float bound, float *off) {
-    float best = bound;
-    uint32_t seed = 0x9E3779B9u;
-    *off = 0.0f;
-    for (uint32_t t = 0; t < FIT_OUTLINE_OFFSET_TRIALS; t++) {
-        uint32_t j = lcg_next(&seed, np);
-        float p0[3] = {st->wy[j], st->wz[j], st->wx[j]};
-        float q = quantile_of_squares(st, np, p0, n, best);
-        if (q < best) best = q, *off = vec3_dot(p0, n);
-    }
-    return best;
 }
 
 // The trial points (lqs_points, np of them) more than band above and below the plane (unit normal n,
@@ -313,42 +297,50 @@ static uint32_t minority_side(const fit_state *st, uint32_t np, const float n[3]
 // The base stands on the scan's outline. In a tight crop the feature's top (or, seen by a ball tip
 // whose contacts crowd on its convex edges, a flank) can hold more points than the narrow strips of
 // base beside it, and a gaussian's or a spline's flanks leave no flat quarter at all: the quantile
-// then takes a plane on the feature, while the scan's principal plane (normal pca_n) is the base's
-// (a crop centred on its feature). The alternative: that normal at the level that fits the outline
-// best. It replaces the plane (normal n, offset *off, over the lqs_points) when it fits the outline
-// FIT_OUTLINE_BETTER times better (squares: three times in sigma), the outline is flat (its scatter
-// about that plane under FIT_OUTLINE_SCATTER of the scan's height span: a curved base's outline bends
-// by its sag, corpus 4.6-13 %; a tight crop's base strips 0.5-2.1 %, a gaussian's tails the most),
-// and the scan stands on one side of it (a ridge above, a groove below: at most FIT_OUTLINE_OTHER of
-// the points beyond its inlier band on the other side; a plane through a flank has the crest on one
-// side and the base on the other). A scatter under FIT_OUTLINE_NOISE_MIN spacings counts as that (a
-// noise-free scan's planes all fit to rounding). On a region wider than its feature the base plane
-// fits the outline already. True when taken: *off, and *q as the outline's quantile (the base's own
-// scatter); the outline's shape in *o.
+// then takes a plane on the feature. The alternatives: the normals found (n_alt[0], n_alt[1]), each
+// at the level that fits the outline best. One replaces the plane (normal n, offset *off, quantile
+// *q over the lqs_points) when it fits the outline FIT_OUTLINE_BETTER times better (squares: three
+// times in sigma) and the scan stands on one side of it (a ridge above, a groove below: at most
+// FIT_OUTLINE_OTHER of the points beyond its inlier band on the other side; a plane through a flank
+// has the crest on one side and the base on the other), and the outline is flat: its scatter about
+// that plane under FIT_OUTLINE_SCATTER of the scan's height span (a curved base's outline bends by
+// its sag: corpus 4.6-13 %; a tight crop's base strips 0.5-2.1 %, a gaussian's tails the most). The
+// comparison counts a scatter under FIT_OUTLINE_NOISE_MIN spacings as that (a noise-free scan's
+// planes all fit to rounding). Of two, the one fitting the outline better. On a region wider than
+// its feature the base plane fits the outline already. Returns the normal
+// taken (NULL: none; *off, and *q as the outline's quantile: the base's own scatter).
 #define FIT_OUTLINE_BETTER 9.0f
 #define FIT_OUTLINE_NOISE_MIN 0.01f
 #define FIT_OUTLINE_SCATTER 0.03f
 #define FIT_OUTLINE_OTHER 0.05f
-static bool outline_plane(fit_state *st, const float n[3], const float pca_n[3], float *off, float *q, outline_shape *o) {
-    float p0[3], off_a;
+static const float *outline_plane(fit_state *st, const float n[3], float *off, float *q, const float *const n_alt[2]) {
+    float p0[3], off_a[2], q_ring[2];
     for (uint32_t k = 0; k < 3u; k++) p0[k] = *off * n[k];
-    uint32_t nr = outline_points(st, o);
-    if (nr < FIT_MIN_POINTS) return false;
+    uint32_t nr = outline_points(st);
+    if (nr < FIT_MIN_POINTS) return 0;
     float q_cur = quantile_of_squares(st, nr, p0, n, FIT_COST_INFEASIBLE);
-    float floor = FIT_LQS_SIGMA * FIT_OUTLINE_NOISE_MIN * st->spacing, bound = q_cur / FIT_OUTLINE_BETTER;
-    if (!(floor * floor < bound)) return false;
-    float q_ring = outline_offset(st, pca_n, nr, bound, &off_a), sg = fm_sqrtf(q_ring) / FIT_LQS_SIGMA;
-    if (!(q_ring < bound) || !(sg <= FIT_OUTLINE_SCATTER * st->zspan)) return false;
+    // Bounded by the clear win: a level no better stops early (the same levels win as unbounded).
+    for (uint32_t a = 0; a < 2u; a++)
+        q_ring[a] = best_offset_below(st, n_alt[a], nr, q_cur / FIT_OUTLINE_BETTER, &off_a[a]);
     uint32_t np = lqs_points(st);
-    if ((float)minority_side(st, np, pca_n, off_a, inlier_band(st, sg)) > FIT_OUTLINE_OTHER * (float)np) return false;
-    *off = off_a, *q = q_ring;
-    return true;
+    const float *taken = 0;
+    float best = q_cur / FIT_OUTLINE_BETTER;
+    float floor = FIT_LQS_SIGMA * FIT_OUTLINE_NOISE_MIN * st->spacing;
+    for (uint32_t a = 0; a < 2u; a++) {
+        float sg = fm_sqrtf(q_ring[a]) / FIT_LQS_SIGMA;
+        if (!(fm_maxf(q_ring[a], floor * floor) < best) || !(sg <= FIT_OUTLINE_SCATTER * st->zspan)) continue;
+        float band = inlier_band(st, sg);
+        if ((float)minority_side(st, np, n_alt[a], off_a[a], band) > FIT_OUTLINE_OTHER * (float)np) continue;
+        best = q_ring[a], taken = n_alt[a];
+        *off = off_a[a], *q = q_ring[a];
+    }
+    return taken;
 }
 
-// The outline's plane fitted to the outline itself: the PCA of the outline's points (flagged in sub_c)
-// within band of the current plane (sub_h), whose normal the two narrow strips of a tight crop's base
-// set better than the whole scan's principal plane or a flank's; kept unless it turns by more than
-// the refits allow (too few points, or all on one strip).
+// The outline's plane fitted to the outline itself: the PCA of the outline points (flagged in sub_c by
+// outline_points) within band of the current plane (sub_h), whose normal the two narrow strips of a
+// tight crop's base set better than the whole scan's principal plane or a flank's; kept unless it
+// turns by more than the refits allow (too few points, or all on one strip).
 static void outline_refit(fit_state *st, float band) {
     float keep_n[3] = {st->plane_n[0], st->plane_n[1], st->plane_n[2]};
     float keep_c[3] = {st->centroid[0], st->centroid[1], st->centroid[2]};
@@ -390,19 +382,16 @@ core_err base_plane_refine(fit_state *st, const fit_lqs *s) {
     const float *n = found_n;
     float off = found_off, q = found_q;
     if (pca_q < found_q) n = pca_n, off = pca_off, q = pca_q;
-    outline_shape o;
-    bool moved = outline_plane(st, n, pca_n, &off, &q, &o);
-    if (moved) { // the outline's points flagged in the frame its shape was found in
-        n = pca_n;
-        for (uint32_t j = 0; j < st->sub_n; j++) st->sub_c[j] = outline_r2(st, &o, j) > o.r2 ? 1.0f : 0.0f;
-    }
+    const float *const alt[2] = {found_n, pca_n};
+    const float *moved = outline_plane(st, n, &off, &q, alt);
+    if (moved) n = moved;
     if (pca_q < found_q || moved) {
         frame_from_normal(st, n, off);
         base_project_subset(st);
         sig = fm_sqrtf(q) / FIT_LQS_SIGMA;
     }
     if (moved) outline_refit(st, inlier_band(st, sig));
-    st->base_on_outline = moved;
+    st->base_on_outline = moved != 0;
     st->noise_plane = sig;
     return CORE_OK;
 }
@@ -695,13 +684,12 @@ static uint32_t within(const fit_state *st, const float q[6], float band, const 
 // own band. In a tight crop the base is two narrow strips beside the feature, and a quadric that
 // bends over the feature (its curvature about 2 h over the crop's half width squared) meets more
 // points than the flat base yet crosses those strips; a curved base's quadric runs through them.
-// sub_h holds the heights above the plane (base_project_subset). Counted over every stride-th subset
-// point (FIT_LMEDS_POINTS at most): a share needs no more.
+// sub_h holds the heights above the plane (base_project_subset).
 #define FIT_PLANE_KEPT 0.5f
 static bool keeps_plane(const fit_state *st, const float q[6], float sg, const float *mask) {
     float plane_band = inlier_band(st, st->noise_plane), band = inlier_band(st, sg);
-    uint32_t in_plane = 0, kept = 0, stride = (st->sub_n + FIT_LMEDS_POINTS - 1u) / FIT_LMEDS_POINTS;
-    for (uint32_t j = 0; j < st->sub_n; j += stride) {
+    uint32_t in_plane = 0, kept = 0;
+    for (uint32_t j = 0; j < st->sub_n; j++) {
         if (!(mask[j] > 0.0f) || !(fm_absf(st->sub_h[j]) <= plane_band)) continue;
         in_plane++;
         kept += fm_absf(st->sub_h[j] - base_quad_at(q, st->sub_u[j], st->sub_v[j])) <= band ? 1u : 0u;
