@@ -154,7 +154,7 @@ typedef struct fit_state {
     // Scale of the scan (stored frame).
     float spacing, extent, noise_sigma, zspan;
     float noise_plane;          // robust sigma about the base plane (AUTO; other ridges do not inflate it)
-    bool base_on_outline;       // AUTO: the base plane is the scan's outline's (a tight crop): no quadric
+    bool base_on_outline;       // AUTO: the base plane is the scan's outline's (a tight crop; fit_init.c)
     float z_quant;              // z step of quantised heights (AUTO's noise floor: step / sqrt(12)); 0: none
     float bb_lo[3], bb_hi[3];
     float r_max;                // distance cap for the nearest-point queries

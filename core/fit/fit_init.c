@@ -4,8 +4,8 @@
 //  2. in-plane direction and offset: an angle scan of binned height profiles, coarse then fine
 //     (init_scan.c);
 //  3. the base again, as a quadric fitted away from the found band (tilted and gently curved bases;
-//     none when the plane is the outline's: a tight crop), and the scan repeated on the quadric's
-//     residuals; robust noise sigma of the base;
+//     on the outline's plane only where the bands leave more than slivers: a tight crop keeps the
+//     plane), and the scan repeated on the quadric's residuals; robust noise sigma of the base;
 //  4. candidates: the profile's extremes standing out of the noise (init_candidates.c);
 //  5. the runs: the chosen candidate and its neighbours in yaw, then the others (init_start.c).
 // Each as steps of about one evaluation's work (fit_init_auto_step), so fit_step runs them in slices.

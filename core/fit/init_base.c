@@ -252,8 +252,8 @@ static float best_offset(fit_state *st, const float n[3], uint32_t np, float *of
 // The scan's outline: the subset points whose radius from the middle of the in-plane range, each axis
 // scaled by its half range, is among the largest FIT_OUTLINE_SHARE (a box crop's corners, an
 // ellipse's rim), copied like lqs_points' (at a stride, FIT_OUTLINE_POINTS at most: the outline's
-// level and flatness need no more, and every scan pays for them); their count. All
-// of them flagged in sub_c (free here: the refits' flags are spent).
+// level and flatness need no more, and every scan pays for them); their count. All of them flagged
+// in sub_c (free here: the refits' flags are spent).
 #define FIT_OUTLINE_SHARE 0.25f
 #define FIT_OUTLINE_POINTS 256u
 static uint32_t outline_points(fit_state *st) {
@@ -263,7 +263,8 @@ static uint32_t outline_points(fit_state *st) {
         lo[0] = fm_minf(lo[0], st->sub_u[j]), hi[0] = fm_maxf(hi[0], st->sub_u[j]);
         lo[1] = fm_minf(lo[1], st->sub_v[j]), hi[1] = fm_maxf(hi[1], st->sub_v[j]);
     }
-    float iu = 2.0f / fm_maxf(hi[0] - lo[0], 1e-6f * st->extent), iv = 2.0f / fm_maxf(hi[1] - lo[1], 1e-6f * st->extent);
+    float iu = 2.0f / fm_maxf(hi[0] - lo[0], 1e-6f * st->extent);
+    float iv = 2.0f / fm_maxf(hi[1] - lo[1], 1e-6f * st->extent);
     for (uint32_t j = 0; j < st->sub_n; j++) {
         float a = (st->sub_u[j] - 0.5f * (lo[0] + hi[0])) * iu, c = (st->sub_v[j] - 0.5f * (lo[1] + hi[1])) * iv;
         st->sub_c[j] = a * a + c * c;
@@ -307,13 +308,14 @@ static uint32_t minority_side(const fit_state *st, uint32_t np, const float n[3]
 // its sag: corpus 4.6-13 %; a tight crop's base strips 0.5-2.1 %, a gaussian's tails the most). The
 // comparison counts a scatter under FIT_OUTLINE_NOISE_MIN spacings as that (a noise-free scan's
 // planes all fit to rounding). Of two, the one fitting the outline better. On a region wider than
-// its feature the base plane fits the outline already. Returns the normal
-// taken (NULL: none; *off, and *q as the outline's quantile: the base's own scatter).
+// its feature the base plane fits the outline already. Returns the normal taken (NULL: none; *off,
+// and *q as the outline's quantile: the base's own scatter).
 #define FIT_OUTLINE_BETTER 9.0f
 #define FIT_OUTLINE_NOISE_MIN 0.01f
 #define FIT_OUTLINE_SCATTER 0.03f
 #define FIT_OUTLINE_OTHER 0.05f
-static const float *outline_plane(fit_state *st, const float n[3], float *off, float *q, const float *const n_alt[2]) {
+static const float *outline_plane(fit_state *st, const float n[3], float *off, float *q,
+                                  const float *const n_alt[2]) {
     float p0[3], off_a[2], q_ring[2];
     for (uint32_t k = 0; k < 3u; k++) p0[k] = *off * n[k];
     uint32_t nr = outline_points(st);
@@ -344,7 +346,8 @@ static const float *outline_plane(fit_state *st, const float n[3], float *off, f
 static void outline_refit(fit_state *st, float band) {
     float keep_n[3] = {st->plane_n[0], st->plane_n[1], st->plane_n[2]};
     float keep_c[3] = {st->centroid[0], st->centroid[1], st->centroid[2]};
-    for (uint32_t j = 0; j < st->sub_n; j++) st->sub_c[j] = st->sub_c[j] > 0.0f && fm_absf(st->sub_h[j]) <= band ? 1.0f : 0.0f;
+    for (uint32_t j = 0; j < st->sub_n; j++)
+        st->sub_c[j] = st->sub_c[j] > 0.0f && fm_absf(st->sub_h[j]) <= band ? 1.0f : 0.0f;
     if (base_pca_frame(st, true) != CORE_OK || fm_absf(vec3_dot(st->plane_n, keep_n)) < FIT_REFIT_COS) {
         for (uint32_t k = 0; k < 3u; k++) st->centroid[k] = keep_c[k];
         frame_from_normal(st, keep_n, vec3_dot(keep_c, keep_n));
@@ -723,7 +726,8 @@ bool base_quadric_robust(fit_state *st, float q[6], float *sigma) {
     if (wide) {
         residuals(st, q_wide, res);
         q_res = false;
-        if (reweight_graduated(st, q_wide, &s_wide, s_start, mask, res) && keeps_plane(st, q_wide, s_wide, mask)) {
+        if (reweight_graduated(st, q_wide, &s_wide, s_start, mask, res) &&
+            keeps_plane(st, q_wide, s_wide, mask)) {
             float band = FIT_LMEDS_K * fm_minf(sg, s_wide);
             if (!fitted || within(st, q_wide, band, mask) > within(st, q, band, mask)) {
                 for (uint32_t k = 0; k < 6u; k++) q[k] = q_wide[k];
