@@ -88,7 +88,7 @@ check real_rib_lidar_view3 rib_lidar_view3.xyz "--units m" "$RIB" \
 # base level's for the prism) and the direction within 1 deg (README).
 check real_groove_slot_profiler groove_slot_profiler.xyz "--units mm --feature groove" \
     "-12.304 7.795 0.025 0.87 1 0.45" "9.664 27.500 75.069" "0.01264 0.99992 0.00148" \
-    "biased:the template family has no flat-bottomed profile, so a rectangular slot reads ~0.7 mm deep and ~1 mm wide"
+    "biased:a height map holds next to no points on the slot's vertical walls, so the template's walls keep M over its limit and the fit is refused (leaving steep walls out of M let blocks on a table pass as ridges)"
 check real_groove_tread_profiler groove_tread_profiler.xyz "--units mm --feature groove" \
     "-1.480 2.451 0.14 0.63 1 0.32" "2.369 27.750 54.220" "-0.00338 0.99999 -0.00129"
 check real_ridge_prism_profiler ridge_prism_profiler.xyz "--units mm" \
