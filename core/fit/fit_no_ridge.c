@@ -40,28 +40,31 @@ static bool thin_flank_unseen(const fit_evidence *ev) {
     return (float)ev->flank_claimed[thin] < FIT_ZONE_SHARE_MIN * most;
 }
 
+// A flank over which another candidate's band holds most of the scan's points is that feature's (the
+// low side of a step, read as a groove beside this "ridge"), however many points the footprint still
+// counts there: the count left out of the band decided it alone, so a fit ending a little
+// differently (a flank of 29 points against 180 where another ending had 26) passed. A ridge beside
+// its neighbours, 1.5 w apart, shares a third of a flank's column at most in the corpus; a step's
+// edge 84-96 %.
+static bool flank_of_another_feature(const fit_evidence *ev) {
+    for (uint32_t k = 0; k < 2u; k++)
+        if (ev->flank_column[k] >= FIT_ZONE_POINTS_MIN &&
+            (float)ev->flank_claimed[k] > FIT_FLANK_CLAIMED_MAX * (float)ev->flank_column[k])
+            return true;
+    return false;
+}
+
 // The shape of a ridge or groove: both flanks seen, or one thinned by occlusion with the base level
 // on both sides; and some base beside it.
 static const char *shape_reason(const no_ridge_in *in) {
     const fit_evidence *ev = &in->ev;
-    // A flank over which another candidate's band holds most of the scan's points is that feature's (the
-    // low side of a step, read as a groove beside this "ridge"), however many points the footprint still
-    // counts there: the count left out of the band decided it alone, so a fit ending a little
-    // differently (a flank of 29 points against 180 where another ending had 26) passed. A ridge beside
-    // its neighbours, 1.5 w apart, shares a third of a flank's column at most in the corpus; a step's
-    // edge 84-96 %.
-    for (uint32_t k = 0; k < 2u; k++)
-        if (ev->flank_column[k] >= FIT_ZONE_POINTS_MIN &&
-            (float)ev->flank_claimed[k] > FIT_FLANK_CLAIMED_MAX * (float)ev->flank_column[k])
-            return "no ridge shape: one flank is missing where the scan has points of another feature (a step or an "
-                   "edge beside it; crop the scan to the feature, or give --start)";
     uint32_t flank_most = ev->zone[1] > ev->zone[3] ? ev->zone[1] : ev->zone[3];
     bool flanks = true;
     for (uint32_t k = 1; k < 4u; k += 2u)
         if (ev->zone[k] < FIT_ZONE_POINTS_MIN || (float)ev->zone[k] < FIT_ZONE_SHARE_MIN * (float)flank_most)
             flanks = false;
     bool level = !flanks && flank_most >= FIT_ZONE_POINTS_MIN && base_both_sides_level(in);
-    if (level && !thin_flank_unseen(ev))
+    if (flank_of_another_feature(ev) || (level && !thin_flank_unseen(ev)))
         return "no ridge shape: one flank is missing where the scan has points of another feature (a step or an "
                "edge beside it; crop the scan to the feature, or give --start)";
     if (!flanks && !level)
@@ -86,24 +89,26 @@ static const char *shape_reason(const no_ridge_in *in) {
     return 0;
 }
 
+// The feature must explain the footprint: its mean squared residual at most FIT_EXPLAIN_MAX of the
+// base's alone (a ridge, even out of the template family, explains far more; a step, a corner, a blob
+// or the base's own shape does not). That share counts the noise on both sides, so a step's edge with
+// a template tilted and bent to join its two levels passed it (explaining 66 % of a 0.64 mm step's
+// departure from that base); beyond the noise, a ridge in the family explains all but its noise and
+// one out of it (a triangle, an asymmetric or flat-topped profile) all but a few %, where such an edge
+// leaves 30 %.
+static bool explains_feature(const no_ridge_in *in) {
+    const fit_evidence *ev = &in->ev;
+    if (!(ev->ms_feature >= 0.0f) || !(ev->ms_feature <= FIT_EXPLAIN_MAX * ev->ms_base)) return false;
+    float noise2 = in->noise * in->noise;
+    return !(ev->ms_base > 2.0f * noise2) ||
+           ev->ms_feature - noise2 <= FIT_EXPLAIN_SIGNAL_MAX * (ev->ms_base - noise2);
+}
+
 bool fit_as_tall_as_scan(float h, float zspan, float spacing) { return fm_absf(h) > 1.5f * zspan + spacing; }
 
 const char *fit_no_ridge_reason(const no_ridge_in *in) {
-    const fit_evidence *ev = &in->ev;
     if (!in->measured) return "the fitted profile has no measurable crest";
-    // The feature must explain the footprint: its mean squared residual at most FIT_EXPLAIN_MAX of the
-    // base's alone (a ridge, even out of the template family, explains far more; a step, a corner, a
-    // blob or the base's own shape does not).
-    if (!(ev->ms_feature >= 0.0f) || !(ev->ms_feature <= FIT_EXPLAIN_MAX * ev->ms_base))
-        return "the fitted feature explains too little of the surface under it";
-    // The share above counts the noise on both sides, so a step's edge with a template tilted and bent
-    // to join its two levels passed it (explaining 66 % of a 0.64 mm step's departure from that base);
-    // beyond the noise, a ridge in the family explains all but its noise and one out of it (a triangle,
-    // an asymmetric or flat-topped profile) all but a few %, where such an edge leaves 30 %.
-    float noise2 = in->noise * in->noise;
-    if (ev->ms_base > 2.0f * noise2 &&
-        !(ev->ms_feature - noise2 <= FIT_EXPLAIN_SIGNAL_MAX * (ev->ms_base - noise2)))
-        return "the fitted feature explains too little of the surface under it";
+    if (!explains_feature(in)) return "the fitted feature explains too little of the surface under it";
     const char *shape = shape_reason(in);
     if (shape) return shape;
     // A "ridge" as wide as the scan, or taller than the scan's height span, is the base itself.
