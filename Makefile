@@ -53,7 +53,7 @@ BINS := $(BUILD)/ridgefit $(BUILD)/ridge-board $(BUILD)/ridge-sim
 LIBS := $(BUILD)/libboard.a $(BUILD)/libsimcommon.a $(BUILD)/libscanio.a $(BUILD)/libsynth.a $(BUILD)/libhal.a \
         $(BUILD)/libcore.a
 
-.PHONY: all run test tests bench corpus sanitize fuzz check-embedded install clean deps deps-test
+.PHONY: all run test tests bench corpus corpus-negatives sanitize fuzz check-embedded install clean deps deps-test
 .DEFAULT_GOAL := all
 
 all: $(BINS)
@@ -117,6 +117,12 @@ $(BUILD)/corpus: $(CORPUS_OBJ) $(LIBS)
 corpus: deps-test
 	@$(MAKE) --no-print-directory all $(BUILD)/corpus
 	@$(BUILD)/corpus --ridgefit $(BUILD)/ridgefit --csv $(BUILD)/corpus.csv
+# The refusals' gate over many seeds: the negatives (flat, wavy, step, cluttered: 37 per seed) at seeds
+# 1-40, 1,480 scenes, one fit each. Also part of `make bench`.
+NEG_SEEDS ?= 1-40
+corpus-negatives: deps-test
+	@$(MAKE) --no-print-directory all $(BUILD)/corpus
+	@$(BUILD)/corpus --seeds $(NEG_SEEDS) --only neg_ --runs 1 --ridgefit $(BUILD)/ridgefit --csv $(BUILD)/corpus_negatives.csv
 
 deps:
 	@bash .ci/deps.sh build

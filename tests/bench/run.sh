@@ -4,7 +4,8 @@
 #    (the header is used here only, never in the product). Built with -DHAVE_RIDGE once core/ridge.c exists.
 #  - any other tests/bench/bench_*.c: plain C programs linked like the tests.
 #  - the fit on the Cortex-M4F image under QEMU: instructions per fit, time at 168 MHz.
-#  - last, the acceptance corpus ($BUILD/corpus, tests/corpus/README.md): its tables and gates.
+#  - last, the acceptance corpus ($BUILD/corpus, tests/corpus/README.md): its tables and gates, then its
+#    negatives at seeds 1-40 (the refusals' gate over 1,480 scenes: make corpus-negatives).
 # Exits non-zero when a benchmark fails to build or reports a wrong result.
 set -u
 cd "$(dirname "$0")/../.." || exit 2
@@ -61,6 +62,9 @@ fi
 if [ -x "$BUILD/corpus" ]; then
     echo "== corpus"
     "$BUILD/corpus" --ridgefit "$BUILD/ridgefit" --csv "$out/corpus.csv" || status=1
+    echo "== corpus negatives, seeds ${NEG_SEEDS:-1-40}"
+    "$BUILD/corpus" --seeds "${NEG_SEEDS:-1-40}" --only neg_ --runs 1 --ridgefit "$BUILD/ridgefit" \
+        --csv "$out/corpus_negatives.csv" || status=1
 else
     echo "bench: $BUILD/corpus missing (make $BUILD/corpus)" >&2
     status=1

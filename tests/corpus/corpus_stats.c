@@ -8,7 +8,7 @@
 
 #define CATS_MAX 32
 #define REASONS_MAX 48
-#define CASES_MAX 2048
+#define CASES_MAX 16384 // a run over several seeds (--seeds) adds up
 #define SUCCESS_GATE 0.98
 #define PLAUSIBLE_M_NOISE 5.0
 #define RULE "------------------------------------------------------------------------------------------------------------"
@@ -41,6 +41,9 @@ static double times[2][PC_COUNT][CASES_MAX]; // [file?][class]
 static unsigned ntimes[2][PC_COUNT];
 static unsigned ok_total, ok_big_m, ok_big_sigma, ok_m_unknown;
 static double max_small_ms, max_mid_ms, max_big_file_ms;
+// Cases the time gates and the accuracy gates are over, whatever their outcome: a gate over none
+// (a run of --only neg_, say) is not applicable, one over cases that all failed is missed.
+static unsigned n_small, n_mid, n_big_file, npos_sc[SC_COUNT];
 
 static cat_row *cat_of(const char *name) {
     for (unsigned k = 0; k < ncats; k++)
@@ -88,6 +91,10 @@ static void timing(size_t points, const corpus_fit *f) {
     if (file && points >= 500000 && f->fit_ms > max_big_file_ms) max_big_file_ms = f->fit_ms;
 }
 
+static int scanner_class(const synth_corpus_case *c) {
+    return c->spec.scanner == SYNTH_SCANNER_CMM ? SC_CMM : c->spec.scanner == SYNTH_SCANNER_LASER ? SC_LASER : SC_IDEAL;
+}
+
 void corpus_stats_add(const synth_corpus_case *c, const synth_truth *t, size_t points, double covered_len,
                       const corpus_fit *f, corpus_verdict v, const corpus_check *k) {
     cat_row *row = cat_of(c->category);
@@ -98,11 +105,15 @@ void corpus_stats_add(const synth_corpus_case *c, const synth_truth *t, size_t p
     if (c->negative && v == V_ERROR) row->neg_error++;
     if (covered) row->covered++;
     if (covered && v == V_SUCCESS) row->covered_success++;
+    if (!f->via_file && points >= 1000 && points <= 3000) n_small++;
+    if (!f->via_file && points >= 10000 && points <= 30000) n_mid++;
+    if (f->via_file && points >= 500000) n_big_file++;
+    if (!c->negative) npos_sc[scanner_class(c)]++;
     if (f->status != CORPUS_OK) reason_add(f->why, f->status == CORPUS_ERROR);
     if (f->status == CORPUS_OK) plausibility(c, t, f);
     if (f->status != CORPUS_ERROR) timing(points, f);
     if (v == V_SUCCESS) {
-        int sc = c->spec.scanner == SYNTH_SCANNER_CMM ? SC_CMM : c->spec.scanner == SYNTH_SCANNER_LASER ? SC_LASER : SC_IDEAL;
+        int sc = scanner_class(c);
         if (nacc[sc] < CASES_MAX) {
             acc_dh[sc][nacc[sc]] = fabs(k->dh);
             acc_dw[sc][nacc[sc]++] = fabs(k->dw);
@@ -165,6 +176,13 @@ static int gate(const char *what, int pass) {
     return !pass;
 }
 
+// A gate over cases none of which ran: said so, not counted.
+static int gate_over(unsigned cases, const char *what, int pass) {
+    if (cases) return gate(what, pass);
+    printf("GATE %-70s n/a (no such case ran)\n", what);
+    return 0;
+}
+
 int corpus_stats_print(void) {
     cat_row tot = {0};
     char line[200];
@@ -191,21 +209,21 @@ int corpus_stats_print(void) {
     printf("\n");
     snprintf(line, sizeof line, "success where covered >= 2 w: %u/%u = %.1f %% (>= 98 %%)", tot.covered_success,
              tot.covered, 100.0 * sr);
-    failed += gate(line, sr >= SUCCESS_GATE);
+    failed += gate_over(tot.covered, line, sr >= SUCCESS_GATE);
     snprintf(line, sizeof line, "negatives refused: %u/%u (100 %%; %u ok, %u errors)", tot.v[V_NEG_REFUSED], tot.neg,
              tot.v[V_FALSE_OK], tot.neg_error);
-    failed += gate(line, tot.v[V_NEG_REFUSED] == tot.neg);
+    failed += gate_over(tot.neg, line, tot.v[V_NEG_REFUSED] == tot.neg);
     snprintf(line, sizeof line, "ok with M > 5 noise or a sigma >= w/2: %u + %u (0)", ok_big_m, ok_big_sigma);
     failed += gate(line, ok_big_m + ok_big_sigma == 0);
     snprintf(line, sizeof line, "touch-probe median |dh| %.4f <= 0.02, |dw| %.4f <= 0.05 mm", mdh[SC_CMM], mdw[SC_CMM]);
-    failed += gate(line, nacc[SC_CMM] && mdh[SC_CMM] <= 0.02 && mdw[SC_CMM] <= 0.05);
+    failed += gate_over(npos_sc[SC_CMM], line, nacc[SC_CMM] && mdh[SC_CMM] <= 0.02 && mdw[SC_CMM] <= 0.05);
     snprintf(line, sizeof line, "laser median |dh| %.4f <= 0.05, |dw| %.4f <= 0.10 mm", mdh[SC_LASER], mdw[SC_LASER]);
-    failed += gate(line, nacc[SC_LASER] && mdh[SC_LASER] <= 0.05 && mdw[SC_LASER] <= 0.10);
+    failed += gate_over(npos_sc[SC_LASER], line, nacc[SC_LASER] && mdh[SC_LASER] <= 0.05 && mdw[SC_LASER] <= 0.10);
     snprintf(line, sizeof line, "fit of 1,000-3,000 points, slowest %.1f ms (< 20 ms)", max_small_ms);
-    failed += gate(line, max_small_ms < 20.0);
+    failed += gate_over(n_small, line, max_small_ms < 20.0);
     snprintf(line, sizeof line, "fit of 10,000-30,000 points, slowest %.1f ms (< 200 ms)", max_mid_ms);
-    failed += gate(line, max_mid_ms < 200.0);
+    failed += gate_over(n_mid, line, max_mid_ms < 200.0);
     snprintf(line, sizeof line, "file of >= 500,000 points read + fitted, slowest %.0f ms (< 2,000 ms)", max_big_file_ms);
-    failed += gate(line, max_big_file_ms > 0.0 && max_big_file_ms < 2000.0);
+    failed += gate_over(n_big_file, line, max_big_file_ms > 0.0 && max_big_file_ms < 2000.0);
     return failed;
 }
