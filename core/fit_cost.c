@@ -115,19 +115,50 @@ void fit_profile_init(fit_state *st) {
 // Builds into *pf the probed profile of (h, w) as a polyline (the config's probe: the profile itself,
 // the ball-centre envelope, or that moved down by r), with its segment vectors, inverse squared
 // lengths and the cell table (cached: nothing to do when pf already holds (h, w)).
-// A fuller bump (s > 0, or direct) is sampled straight from its control points at FIT_DIRECT_N
-// uniform curve parameters (cheap: no template sample; the unit bump of the last s is kept in
-// st->direct_y / direct_z), then scaled the same way.
+// A fuller bump (s > 0, or direct) is sampled straight from its control points (cheap: no template
+// sample; the unit bump of the last s is kept in st->direct_y / direct_z), then scaled the same way.
+// The plain B-spline at FIT_DIRECT_N equal steps of its curve parameter; the rational one near the bead
+// (ridge_profile_weights) at its two end vertices and FIT_DIRECT_N - 2 vertices over the bump's spans
+// (the first and last spans, from an end to the third control point, are exactly flat: z = 0 on all
+// four of their controls), at equal arclength as the chords of equal parameter steps measure it. The
+// bead's weights slow the parameter at the foot and speed it over the crest, where chords of equal
+// parameter steps over the whole curve cut inside it by 7.5e-4 of the bead's radius (and the fit's h
+// rose by 0.05 %); at equal arclength over the bump 2.0e-4, the curve's own distance to the circle.
+// The unit bump of fullness s into st->direct_y / direct_z; scratch: FIT_DIRECT_N floats.
+static void direct_sample(fit_state *st, float s, float *scratch) {
+    float cy[RIDGE_PROFILE_CPS], cz[RIDGE_PROFILE_CPS], cw[RIDGE_PROFILE_CPS];
+    ridge_profile_controls_full(1.0f, 1.0f, ridge_a_over_w_min(s), s, cy, cz);
+    if (!ridge_profile_weights(s, cw)) { // the plain B-spline: equal parameter steps over the whole curve
+        for (uint32_t j = 0; j < FIT_DIRECT_N; j++)
+            ridge_profile_point(cy, cz, 0, (float)j / (float)(FIT_DIRECT_N - 1u), &st->direct_y[j], &st->direct_z[j]);
+        return;
+    }
+    const uint32_t last = FIT_DIRECT_N - 1u, inner = FIT_DIRECT_N - 2u;
+    const float t0 = 1.0f / (float)(RIDGE_PROFILE_CPS - 3u), dt = (1.0f - 2.0f * t0) / (float)(inner - 1u);
+    // Equal parameter steps over the bump first; their chord sums place the vertices.
+    float *cum = scratch, py = 0.0f, pz = 0.0f;
+    for (uint32_t j = 0u; j < inner; j++) {
+        float qy, qz;
+        ridge_profile_point(cy, cz, cw, t0 + (float)j * dt, &qy, &qz);
+        cum[j] = j == 0u ? 0.0f : cum[j - 1u] + fm_sqrtf((qy - py) * (qy - py) + (qz - pz) * (qz - pz));
+        py = qy, pz = qz;
+    }
+    ridge_profile_point(cy, cz, cw, 0.0f, &st->direct_y[0], &st->direct_z[0]);
+    ridge_profile_point(cy, cz, cw, 1.0f, &st->direct_y[last], &st->direct_z[last]);
+    uint32_t i = 0u;
+    for (uint32_t j = 0u; j < inner; j++) {
+        float target = cum[inner - 1u] * (float)j / (float)(inner - 1u);
+        while (i + 2u < inner && cum[i + 1u] < target) i++; // inner steps in all
+        float d = cum[i + 1u] - cum[i];
+        float f = d > 0.0f ? fm_clampf((target - cum[i]) / d, 0.0f, 1.0f) : 0.0f;
+        float t = j + 1u == inner ? 1.0f - t0 : t0 + ((float)i + f) * dt;
+        ridge_profile_point(cy, cz, cw, t, &st->direct_y[1u + j], &st->direct_z[1u + j]);
+    }
+}
+
 static uint32_t unit_direct(fit_state *st, float s, float h, float w, float *y, float *z) {
     if (!st->direct_valid || st->direct_s != s) {
-        float cy[RIDGE_PROFILE_CPS], cz[RIDGE_PROFILE_CPS];
-        ridge_profile_controls_full(1.0f, 1.0f, ridge_a_over_w_min(s), s, cy, cz);
-        for (uint32_t j = 0; j < FIT_DIRECT_N; j++) {
-            float N[SPLINE_ORDER];
-            uint32_t f = spline_basis(RIDGE_PROFILE_CPS, (float)j / (float)(FIT_DIRECT_N - 1u), N, 0);
-            st->direct_y[j] = N[0] * cy[f] + N[1] * cy[f + 1u] + N[2] * cy[f + 2u] + N[3] * cy[f + 3u];
-            st->direct_z[j] = N[0] * cz[f] + N[1] * cz[f + 1u] + N[2] * cz[f + 2u] + N[3] * cz[f + 3u];
-        }
+        direct_sample(st, s, z); // z: free until scaled below
         st->direct_s = s;
         st->direct_valid = true;
     }

@@ -2,7 +2,9 @@
 // cubic B-spline over RIDGE_ROWS rows of the profile's control points; each row is the profile placed
 // in the plane perpendicular to the trajectory, so S(u, v) = C(v) + y(u) B(v) + z(u) N(v), with C, B,
 // N the B-spline curves over the rows' origins and frame axes: evaluated that way, one profile point
-// and one row frame per sample. Contracts in ridge.h.
+// and one row frame per sample. On the fuller side (0 < s < RIDGE_S_MAX) the profile y(u), z(u) is
+// rational (ridge_profile_weights): the rows' weights are all 1, so the surface is the NURBS of
+// weights w_i (profile) x 1 (rows). Contracts in ridge.h.
 #include "ridge.h"  // ridge_sample, ridge_shape, ridge_template
 #include "spline.h" // spline_basis, spline_greville
 #include "fmath.h"  // fm_sqrtf, fm_isfinite, fm_absf
@@ -158,9 +160,12 @@ static void traj_frame(const traj *tr, float v, row_frame *fr) {
 // B-spline, whose vertices then also carry their curve parameter t (samples go back to the curve).
 // The curve itself is kept per span in power form (from the spans' Bezier points), so the ~500
 // evaluations a sample takes cost a Horner step each instead of a Cox-de Boor recurrence.
+// A rational profile (ridge_profile_weights) keeps the power forms of the weighted coordinates and of
+// the weight (pw) and divides.
 typedef struct profile_line {
     float cy[RIDGE_PROFILE_CPS], cz[RIDGE_PROFILE_CPS];
-    float py[PROFILE_SPANS][SPLINE_ORDER], pz[PROFILE_SPANS][SPLINE_ORDER];
+    float py[PROFILE_SPANS][SPLINE_ORDER], pz[PROFILE_SPANS][SPLINE_ORDER], pw[PROFILE_SPANS][SPLINE_ORDER];
+    bool rational;
     float t[RIDGE_PROFILE_SAMPLES_MAX];
     float cum[RIDGE_PROFILE_SAMPLES_MAX];
     int exact;
@@ -175,12 +180,17 @@ static void bezier_to_power(const float b[SPLINE_ORDER], float a[SPLINE_ORDER]) 
 
 static void profile_line_init(profile_line *pl, const ridge_shape *s) {
     ridge_profile_controls_full(s->h, s->w, s->a, s->s, pl->cy, pl->cz);
+    float cw[RIDGE_PROFILE_CPS], wy[RIDGE_PROFILE_CPS], wz[RIDGE_PROFILE_CPS];
+    pl->rational = ridge_profile_weights(s->s, cw);
+    for (uint32_t i = 0u; i < RIDGE_PROFILE_CPS; i++) wy[i] = cw[i] * pl->cy[i], wz[i] = cw[i] * pl->cz[i];
     for (uint32_t k = 0u; k < PROFILE_SPANS; k++) {
         float b[SPLINE_ORDER];
-        spline_span_bezier(pl->cy, RIDGE_PROFILE_CPS, k, b);
+        spline_span_bezier(pl->rational ? wy : pl->cy, RIDGE_PROFILE_CPS, k, b);
         bezier_to_power(b, pl->py[k]);
-        spline_span_bezier(pl->cz, RIDGE_PROFILE_CPS, k, b);
+        spline_span_bezier(pl->rational ? wz : pl->cz, RIDGE_PROFILE_CPS, k, b);
         bezier_to_power(b, pl->pz[k]);
+        spline_span_bezier(cw, RIDGE_PROFILE_CPS, k, b);
+        bezier_to_power(b, pl->pw[k]);
     }
 }
 
@@ -195,6 +205,14 @@ static void profile_point(const profile_line *pl, float t, float *y, float *z, f
     *z = ((b[3] * u + b[2]) * u + b[1]) * u + b[0];
     *dy = ((3.0f * a[3] * u + 2.0f * a[2]) * u + a[1]) * (float)PROFILE_SPANS;
     *dz = ((3.0f * b[3] * u + 2.0f * b[2]) * u + b[1]) * (float)PROFILE_SPANS;
+    if (pl->rational) { // (W c)' = W' c + W c': c = (W c) / W, c' = ((W c)' - W' c) / W
+        const float *c = pl->pw[k];
+        float wd = ((c[3] * u + c[2]) * u + c[1]) * u + c[0];
+        float dw = ((3.0f * c[3] * u + 2.0f * c[2]) * u + c[1]) * (float)PROFILE_SPANS;
+        *y /= wd, *z /= wd;
+        *dy = (*dy - dw * *y) / wd;
+        *dz = (*dz - dw * *z) / wd;
+    }
 }
 
 // Dense undilated polyline at equal arclength (RIDGE_PROFILE_SAMPLES_MAX vertices), placed from a

@@ -144,6 +144,16 @@ void ridge_profile_controls(float h, float w, float a, float cy[RIDGE_PROFILE_CP
 // for s >= 0 from |y| = 1.011 w) and the crest pair still makes the crest exactly h.
 void ridge_profile_controls_full(float h, float w, float a, float s, float cy[RIDGE_PROFILE_CPS],
                                  float cz[RIDGE_PROFILE_CPS]);
+// The profile's rational weights at fullness s into cw: every point 1 but near the bead (within a
+// narrow window about s = 1, ridge_profile.c), where the corner, shoulder and crest pair (points 3-5
+// and 8-6) carry weights that make s = 1 a semicircle on the base. Returns true when some weight is
+// not 1 (the curve is rational: evaluate it with them), false when cw is all 1 (the plain B-spline,
+// evaluated as before bit for bit). ridge_profile_controls_full's crest pair already accounts for them.
+bool ridge_profile_weights(float s, float cw[RIDGE_PROFILE_CPS]);
+// The profile curve of controls (cy, cz) and weights cw (NULL: all 1, the plain B-spline) at curve
+// parameter t in [0, 1]: sum N_i cw_i c_i / sum N_i cw_i.
+void ridge_profile_point(const float cy[RIDGE_PROFILE_CPS], const float cz[RIDGE_PROFILE_CPS],
+                         const float *cw, float t, float *y, float *z);
 
 // Upper envelope of a ball of radius r rolled over a profile polyline (y non-decreasing; beyond its
 // ends the base continues flat): z_env(y) = max over the polyline (every point of every segment, not

@@ -1,10 +1,11 @@
 // The ridge's cross-section: its B-spline control points, the contract's h / w measure on them, and
 // the ball-tip envelope of a profile polyline (tip compensation). See ridge.h for the contracts.
-#include "ridge.h"  // ridge_profile_controls, ridge_measure, ridge_profile_dilate
+#include "ridge.h"  // ridge_profile_controls, ridge_profile_weights, ridge_measure, ridge_profile_dilate
 #include "spline.h" // spline_basis
-#include "fmath.h"  // fm_sqrtf, fm_isfinite
+#include "fmath.h"  // fm_sqrtf, fm_isfinite, fm_expf
 #include <float.h>  // FLT_MAX
 #include <stdbool.h> // bool
+#include <stddef.h> // NULL
 
 // The profile has 12 control points: the end, three on the base, the shoulder and the crest pair on
 // each side. An even count puts the crest in the middle of the central span, where the curve is a
@@ -31,31 +32,42 @@
 // - PROFILE_LONG (s = -1), the gaussian of FWHM w: the outermost point kept within 1.66 w (the wings'
 //   least width grows with it: ridge_a_over_w_min; the gaussian is 5e-4 of its crest there); reads h
 //   and w within 1e-5 on every point (on the fit's points h -0.016 %, w +0.024 %), rms 5.5e-4 h.
-// - PROFILE_FULL (s = 1), the semicircle of radius h on the base (FWHM sqrt(3) h): the objective is
-//   the worst reading over four scans of it, the dense one and rows at 0.2 h and 0.13 h spacing with a
-//   row ON the foot (phase 0; 0.2 h also at phase 1/2), because a row on the foot lies under the
-//   member's wall wherever the member meets the base away from the circle's foot, and pulls w in (the
-//   11-point bead end met the base 1.5 % of h outside it: w -1.6 % on a 0.3 mm grid along a bead of
-//   radius 1.5 mm). The three base points nearly coincide: an (almost) sharp corner at the foot, which
-//   a bead has. Worst reading over the four 0.20 % (dense: h -0.20 %, w +0.20 %; rows on the foot
-//   w -0.20 %), rms 1.0e-3 h; rows at other phases read up to 0.32 %: the 12-point family cannot take a
-//   semicircle's vertical foot (the table that reads the dense scan exactly reads w -0.9 % with a row
-//   on the foot), so the bead stays outside the 0.1 % (tests/test_profile_bias.c).
+// - PROFILE_FULL (s = 1), the semicircle of radius h on the base (FWHM sqrt(3) h), is rational (a
+//   NURBS, as the paper's template is): control points 3, 4, 5 (the corner, the shoulder, the crest
+//   pair) and their mirrors carry the weights PROFILE_FULL_LN_W (natural logarithms: 0.156, 0.066,
+//   0.027; every other point 1). The three base points coincide: a sharp corner at the foot, the
+//   shoulder stands almost over it (the wall leaves the base vertically, as a semicircle's does). Table
+//   and weights are the member nearest the semicircle everywhere (`derive full`: the least largest
+//   distance, both ways): 3.7e-5 of the radius. It reads the dense scan and rows at 0.2 and 0.13 radii,
+//   on the foot and at phases 1/4, 1/3, 1/2, within 0.006 % in h and w (rms 1.6e-5 h). The plain
+//   B-spline end before it, PROFILE_FULL_PLAIN, could not take the vertical foot: its best member missed
+//   the circle by 0.57 % of h near the foot, and the fit read the bead h -0.10 .. -0.16 %, w -0.21 ..
+//   +0.18 % with the grid's phase (tests/test_profile_bias.c, now within 0.08 %). That plain end
+//   (the worst reading over four scans of the bead, `derive full_plain`) still ends the paths outside
+//   a narrow window about s = 1 (bead_share): the rational end only replaces the bead's neighbourhood.
 //   Past this end the family goes on to PROFILE_FLAT (s = 2, below): without it a trapezoid's flat
 //   top and straight flanks were outside the family (at 90 % of h this end's half width is 0.25 FWHM, a
 //   66 deg trapezoid's 0.40), the fullness ran to its bound 1 and the fit's w sat in a flat valley there
 //   (corpus bases/12: w_sigma 0.59 mm, w +26 %; with the flat end s 1.49, w +14 %, h +3.4 %).
 // - The middle controls are the straight lines' means (the paths are straight from the default to each
-//   end): a table between two tables that keep their y in order keeps them in order too.
+//   plain end: PROFILE_LONG, PROFILE_FULL_PLAIN): a table between two tables that keep their y in order
+//   keeps them in order too.
 #define PROFILE_BUMP_N 5u
 static const float PROFILE_Y_OVER_W[PROFILE_BUMP_N] = {1.036724f, 1.03642f, 0.88232f, 0.629119f, 0.192599f};
 #define PROFILE_SHOULDER_OVER_H 0.262647f
 
 // The ends of the fullness morph and the middle controls of the paths to them (each table as above).
 // Between the default (s = 0) and an end the table follows a quadratic Bezier path through the side's
-// *_MID control.
+// *_MID control; on the fuller side the weights go with it (ridge_profile_weights).
 #define PROFILE_TABLE_N (PROFILE_BUMP_N + 1u)
-static const float PROFILE_FULL[PROFILE_TABLE_N] = {0.579186f, 0.578943f, 0.578887f, 0.541619f, 0.234763f, 0.509643f};
+static const float PROFILE_FULL[PROFILE_TABLE_N] = {0.577371f, 0.577371f, 0.577371f, 0.575650f, 0.376624f, 0.248801f};
+// The plain cubic B-spline bead end before it (the best reading without weights; see above): the end
+// of the family's fuller path and the start of the line to the flat end outside the bead's window.
+static const float PROFILE_FULL_PLAIN[PROFILE_TABLE_N] = {0.579186f, 0.578943f, 0.578887f, 0.541619f, 0.234763f, 0.509643f};
+// The bead end's rational weights of control points 3, 4 and 5 (the corner, the shoulder, the crest
+// pair; the mirrored points alike, every other point 1): a NURBS profile, as the paper's template is.
+#define PROFILE_WEIGHTED_N 3u
+static const float PROFILE_FULL_LN_W[PROFILE_WEIGHTED_N] = {-1.854968f, -2.714818f, -3.601931f};
 static const float PROFILE_FULL_MID[PROFILE_TABLE_N] = {0.807955f, 0.807682f, 0.730603f, 0.585369f, 0.213681f, 0.386145f};
 static const float PROFILE_LONG[PROFILE_TABLE_N] = {1.653180f, 1.551974f, 1.369719f, 0.729064f, 0.190645f, 0.057967f};
 static const float PROFILE_LONG_MID[PROFILE_TABLE_N] = {1.344952f, 1.294197f, 1.126019f, 0.679091f, 0.191622f, 0.160307f};
@@ -67,28 +79,78 @@ static const float PROFILE_LONG_MID[PROFILE_TABLE_N] = {1.344952f, 1.294197f, 1.
 // at 1.103 w leaves flat wings of 0.147 w at the least a (RIDGE_A_OVER_W_MIN). Held at the default's
 // 1.0367 w instead (h -0.011 %, w +0.054 %, rms 9.8e-4 h) corpus seed 2026's bases/12 read w +15.6 %
 // (> 15 %: inexact; +14.4 % here). Between the bead (s = 1) and it the table runs along the straight
-// line, so the bead end is still a member exactly. What the wider range costs (callgrind fit_begin +
+// line from PROFILE_FULL_PLAIN (bead_share says where the rational end adds to it). What the wider range costs (callgrind fit_begin +
 // fit_step, before the flat end -> with it): corpus seed 2026 coverage/17 158.6 -> 235.5 M, probe/2
 // 114.0 -> 158.9 M, coverage/20 159.0 -> 160.8; seed 7 coverage/14 233.6 -> 233.7, laser/21 130.8 both.
 static const float PROFILE_FLAT[PROFILE_TABLE_N] = {1.103028f, 0.617194f, 0.591173f, 0.408129f, 0.383176f, 1.004280f};
 
-// Entry k of the morphed table at fullness s (s != 0): the quadratic Bezier from the default table
-// through the side's middle control to its end; past the bead (s > 1) the straight line on to the flat end.
-static float profile_morph(float s, uint32_t k) {
-    if (s > 1.0f) { // past the bead: the straight line to the flat end
-        const float t = fm_minf(s - 1.0f, 1.0f);
-        return (1.0f - t) * PROFILE_FULL[k] + t * PROFILE_FLAT[k];
+// The rational bead end's share of a member at fullness s: 1 at the bead (s = 1), 0 outside the window
+// PROFILE_BEAD_WINDOW on either side of it, where the family is the plain B-spline one through
+// PROFILE_FULL_PLAIN as it was before the rational end, bit for bit: a cosine's fit (s 0.002-0.005)
+// and a trapezoid's (s 1.3-2) take the members they took. Why a narrow window: a fit of a trapezoid
+// walks s from 0 past the bead, and the semicircle's vertical foot fits a trapezoid worse than the
+// members beside it, so a wide window is a wall the fit's trials stop at (window 0.25: corpus seed
+// 2026 probe/29 stopped at s 0.749, bases/12 at 0.95, w +15.6 %, inexact; the rational end on the
+// whole path: probe/29 at s 0.17, bases/12 at 0.96, w +16.4 %); at 0.05 both as before. Below the bead
+// the share is q^2 (q from 0 at the window's edge to 1 at the bead); above it (1 - q^2)^2 (q from 0 at
+// the bead), and the line to the flat end starts at second order there too (profile_morph), so that a
+// member just past the bead differs from it only to second order: with a first-order departure the
+// fit of a bead scanned along a 0.3 mm grid with a row on its foot stopped at s 1.009 and read w
+// -0.17 %, since nothing scans the wall between the foot and 0.6 h there (the foot band is left out
+// too) and the first step towards the flat end traded with h and w on the rows left.
+#define PROFILE_BEAD_WINDOW 0.05f
+static float bead_share(float s) {
+    if (!(s > 1.0f - PROFILE_BEAD_WINDOW && s < 1.0f + PROFILE_BEAD_WINDOW)) return 0.0f;
+    if (s <= 1.0f) {
+        const float q = 1.0f - (1.0f - s) / PROFILE_BEAD_WINDOW;
+        return q * q;
     }
-    const float *mid = s < 0.0f ? PROFILE_LONG_MID : PROFILE_FULL_MID;
-    const float *end = s < 0.0f ? PROFILE_LONG : PROFILE_FULL;
-    const float t = fm_minf(fm_absf(s), 1.0f), u = 1.0f - t;
-    const float base = k < PROFILE_BUMP_N ? PROFILE_Y_OVER_W[k] : PROFILE_SHOULDER_OVER_H;
-    return u * u * base + 2.0f * t * u * mid[k] + t * t * end[k];
+    const float q = (s - 1.0f) / PROFILE_BEAD_WINDOW, r = 1.0f - q * q;
+    return r * r;
+}
+
+// Entry k of the morphed table at fullness s (s != 0): the quadratic Bezier from the default table
+// through the side's middle control to its end (the fuller side's: PROFILE_FULL_PLAIN); past it (s > 1)
+// the straight line on to the flat end; near the bead the rational end's share of the difference.
+static float profile_morph(float s, uint32_t k) {
+    float v;
+    if (s > 1.0f) { // past the bead: the straight line to the flat end
+        float t = fm_minf(s - 1.0f, 1.0f);
+        if (t < PROFILE_BEAD_WINDOW) { // in the window: leaves the bead at second order, t(s) C1 at its edge
+            const float q = t / PROFILE_BEAD_WINDOW;
+            t = PROFILE_BEAD_WINDOW * q * q * (2.0f - q);
+        }
+        v = (1.0f - t) * PROFILE_FULL_PLAIN[k] + t * PROFILE_FLAT[k];
+    } else {
+        const float *mid = s < 0.0f ? PROFILE_LONG_MID : PROFILE_FULL_MID;
+        const float *end = s < 0.0f ? PROFILE_LONG : PROFILE_FULL_PLAIN;
+        const float t = fm_minf(fm_absf(s), 1.0f), u = 1.0f - t;
+        const float base = k < PROFILE_BUMP_N ? PROFILE_Y_OVER_W[k] : PROFILE_SHOULDER_OVER_H;
+        v = u * u * base + 2.0f * t * u * mid[k] + t * t * end[k];
+    }
+    const float share = bead_share(s);
+    if (share > 0.0f) v += share * (PROFILE_FULL[k] - PROFILE_FULL_PLAIN[k]);
+    return v;
 }
 
 void ridge_profile_controls(float h, float w, float a, float cy[RIDGE_PROFILE_CPS],
                             float cz[RIDGE_PROFILE_CPS]) {
     ridge_profile_controls_full(h, w, a, 0.0f, cy, cz);
+}
+
+bool ridge_profile_weights(float s, float cw[RIDGE_PROFILE_CPS]) {
+    for (uint32_t i = 0u; i < RIDGE_PROFILE_CPS; i++) cw[i] = 1.0f;
+    const float share = bead_share(s);
+    if (!(share > 0.0f)) return false;
+    // The bead's weights to the power of its share (geometric: at weights on the straight line from 1 the
+    // fit's least squares on a bead flattened out over s = 0.9 .. 0.98, a shelf on which a fit coming
+    // from s = 0 stopped, h -0.6 %).
+    for (uint32_t k = 0u; k < PROFILE_WEIGHTED_N; k++) {
+        float v = fm_expf(share * PROFILE_FULL_LN_W[k]);
+        cw[3u + k] = v;
+        cw[RIDGE_PROFILE_CPS - 4u - k] = v;
+    }
+    return true;
 }
 
 void ridge_profile_controls_full(float h, float w, float a, float s, float cy[RIDGE_PROFILE_CPS],
@@ -108,8 +170,11 @@ void ridge_profile_controls_full(float h, float w, float a, float s, float cy[RI
     }
     // Shoulders (points 4 and 7), then the crest pair's value that puts the curve at the middle of
     // the central span exactly at h: z(1/2) = (z4 + 23 z5 + 23 z6 + z7) / 48 (uniform interior span).
+    // Weighted (ridge_profile_weights): z(1/2) = (w4 z4 + 23 w5 z5 + 23 w6 z6 + w7 z7) / (w4 + 23 w5 + 23 w6 + w7).
     float zs = (s == 0.0f ? PROFILE_SHOULDER_OVER_H : profile_morph(s, PROFILE_BUMP_N)) * h;
     float zc = (48.0f * h - 2.0f * zs) / 46.0f;
+    float cw[RIDGE_PROFILE_CPS];
+    if (ridge_profile_weights(s, cw)) zc = (h * (2.0f * cw[4] + 46.0f * cw[5]) - 2.0f * cw[4] * zs) / (46.0f * cw[5]);
     cz[4] = zs;
     cz[last - 4u] = zs;
     cz[5] = zc;
@@ -123,13 +188,19 @@ float ridge_a_over_w_min(float s) {
 
 _Static_assert(RIDGE_PROFILE_CPS == 12u, "the profile layout above is written for 12 control points");
 
-// Curve point of the profile at t.
-static void profile_eval(const float *cy, const float *cz, float t, float *y, float *z) {
+void ridge_profile_point(const float cy[RIDGE_PROFILE_CPS], const float cz[RIDGE_PROFILE_CPS],
+                         const float *cw, float t, float *y, float *z) {
     float N[SPLINE_ORDER];
     uint32_t f = spline_basis(RIDGE_PROFILE_CPS, t, N, 0);
+    if (cw) { // rational: the weighted basis, normalised
+        float d = 0.0f;
+        for (uint32_t r = 0u; r < SPLINE_ORDER; r++) N[r] *= cw[f + r], d += N[r];
+        for (uint32_t r = 0u; r < SPLINE_ORDER; r++) N[r] /= d;
+    }
     *y = N[0] * cy[f] + N[1] * cy[f + 1u] + N[2] * cy[f + 2u] + N[3] * cy[f + 3u];
     *z = N[0] * cz[f] + N[1] * cz[f + 1u] + N[2] * cz[f + 2u] + N[3] * cz[f + 3u];
 }
+
 
 // Samples of the curve the measure scans before refining (per span: the crest and the half-height
 // crossings are bracketed between neighbouring samples), and the refinement steps (each bisection
@@ -137,25 +208,24 @@ static void profile_eval(const float *cy, const float *cz, float t, float *y, fl
 #define MEASURE_COARSE (16u * (RIDGE_PROFILE_CPS - 3u))
 #define MEASURE_REFINE_STEPS 30u
 
-static float profile_z(const float *cy, const float *cz, float t) {
+static float profile_z(const float *cy, const float *cz, const float *cw, float t) {
     float y, z;
-    profile_eval(cy, cz, t, &y, &z);
+    ridge_profile_point(cy, cz, cw, t, &y, &z);
     return z;
 }
 
 // Bisection for sign * (z(t) - level) changing from < 0 at lo to >= 0 at hi.
-static float bisect_level(const float *cy, const float *cz, float lo, float hi, float level, float sign) {
+static float bisect_level(const float *cy, const float *cz, const float *cw, float lo, float hi, float level, float sign) {
     for (uint32_t it = 0u; it < MEASURE_REFINE_STEPS; it++) {
         float m = 0.5f * (lo + hi);
-        if (sign * (profile_z(cy, cz, m) - level) < 0.0f) lo = m;
+        if (sign * (profile_z(cy, cz, cw, m) - level) < 0.0f) lo = m;
         else hi = m;
     }
     return 0.5f * (lo + hi);
 }
 
-core_err ridge_measure_controls(const float cy[RIDGE_PROFILE_CPS], const float cz[RIDGE_PROFILE_CPS],
-                                float *h_out, float *w_out) {
-    if (!cy || !cz || !h_out || !w_out) return CORE_ERR_ARG;
+// ridge_measure_controls on the rational curve of weights cw (NULL: the plain B-spline).
+static core_err measure_weighted(const float *cy, const float *cz, const float *cw, float *h_out, float *w_out) {
     for (uint32_t i = 0u; i < RIDGE_PROFILE_CPS; i++)
         if (!fm_isfinite(cy[i]) || !fm_isfinite(cz[i])) return CORE_ERR_NAN;
     const float base = 0.5f * (cz[0] + cz[RIDGE_PROFILE_CPS - 1u]);
@@ -163,7 +233,7 @@ core_err ridge_measure_controls(const float cy[RIDGE_PROFILE_CPS], const float c
     uint32_t j_best = 0u;
     float dev_best = 0.0f;
     for (uint32_t j = 0u; j <= MEASURE_COARSE; j++) {
-        float d = profile_z(cy, cz, (float)j / (float)MEASURE_COARSE) - base;
+        float d = profile_z(cy, cz, cw, (float)j / (float)MEASURE_COARSE) - base;
         if (fm_absf(d) > fm_absf(dev_best)) {
             dev_best = d;
             j_best = j;
@@ -176,43 +246,49 @@ core_err ridge_measure_controls(const float cy[RIDGE_PROFILE_CPS], const float c
     float lo = fm_maxf(0.0f, (float)j_best * step - step), hi = fm_minf(1.0f, (float)j_best * step + step);
     const float g = 0.381966011f;
     float t1 = lo + g * (hi - lo), t2 = hi - g * (hi - lo);
-    float f1 = sign * profile_z(cy, cz, t1), f2 = sign * profile_z(cy, cz, t2);
+    float f1 = sign * profile_z(cy, cz, cw, t1), f2 = sign * profile_z(cy, cz, cw, t2);
     for (uint32_t it = 0u; it < 2u * MEASURE_REFINE_STEPS; it++) {
         if (f1 < f2) { // the maximum of f lies in [t1, hi]
             lo = t1;
             t1 = t2;
             f1 = f2;
             t2 = hi - g * (hi - lo);
-            f2 = sign * profile_z(cy, cz, t2);
+            f2 = sign * profile_z(cy, cz, cw, t2);
         } else {
             hi = t2;
             t2 = t1;
             f2 = f1;
             t1 = lo + g * (hi - lo);
-            f1 = sign * profile_z(cy, cz, t1);
+            f1 = sign * profile_z(cy, cz, cw, t1);
         }
     }
     float t_crest = 0.5f * (lo + hi);
-    float h = profile_z(cy, cz, t_crest) - base;
+    float h = profile_z(cy, cz, cw, t_crest) - base;
     if (fm_absf(h) < fm_absf(dev_best)) h = dev_best; // the refinement may not lose the sample's height
     if (h == 0.0f) return CORE_ERR_DEGENERATE;
     const float level = base + 0.5f * h;
     // Half-height crossings: walk out from the crest sample to the first sample below half height.
     uint32_t jl = j_best, jr = j_best;
-    while (jl > 0u && sign * (profile_z(cy, cz, (float)jl * step) - level) >= 0.0f) jl--;
-    while (jr < MEASURE_COARSE && sign * (profile_z(cy, cz, (float)jr * step) - level) >= 0.0f) jr++;
-    if (sign * (profile_z(cy, cz, (float)jl * step) - level) >= 0.0f ||
-        sign * (profile_z(cy, cz, (float)jr * step) - level) >= 0.0f)
+    while (jl > 0u && sign * (profile_z(cy, cz, cw, (float)jl * step) - level) >= 0.0f) jl--;
+    while (jr < MEASURE_COARSE && sign * (profile_z(cy, cz, cw, (float)jr * step) - level) >= 0.0f) jr++;
+    if (sign * (profile_z(cy, cz, cw, (float)jl * step) - level) >= 0.0f ||
+        sign * (profile_z(cy, cz, cw, (float)jr * step) - level) >= 0.0f)
         return CORE_ERR_DEGENERATE;
-    float tl = bisect_level(cy, cz, (float)jl * step, (float)(jl + 1u) * step, level, sign);
+    float tl = bisect_level(cy, cz, cw, (float)jl * step, (float)(jl + 1u) * step, level, sign);
     // Right side: z falls through the level going right, so bisect with the roles swapped.
-    float tr = bisect_level(cy, cz, (float)jr * step, (float)(jr - 1u) * step, level, sign);
+    float tr = bisect_level(cy, cz, cw, (float)jr * step, (float)(jr - 1u) * step, level, sign);
     float yl, yr, z;
-    profile_eval(cy, cz, tl, &yl, &z);
-    profile_eval(cy, cz, tr, &yr, &z);
+    ridge_profile_point(cy, cz, cw, tl, &yl, &z);
+    ridge_profile_point(cy, cz, cw, tr, &yr, &z);
     *h_out = h;
     *w_out = yr - yl;
     return CORE_OK;
+}
+
+core_err ridge_measure_controls(const float cy[RIDGE_PROFILE_CPS], const float cz[RIDGE_PROFILE_CPS],
+                                float *h_out, float *w_out) {
+    if (!cy || !cz || !h_out || !w_out) return CORE_ERR_ARG;
+    return measure_weighted(cy, cz, NULL, h_out, w_out);
 }
 
 core_err ridge_measure(const ridge_shape *s, float *h_out, float *w_out) {
@@ -223,7 +299,8 @@ core_err ridge_measure(const ridge_shape *s, float *h_out, float *w_out) {
     float cy[RIDGE_PROFILE_CPS], cz[RIDGE_PROFILE_CPS];
     // The bump does not depend on a (only the flat wings do): measure with the narrowest legal a.
     ridge_profile_controls_full(s->h, s->w, ridge_a_over_w_min(s->s) * s->w, s->s, cy, cz);
-    return ridge_measure_controls(cy, cz, h_out, w_out);
+    float cw[RIDGE_PROFILE_CPS];
+    return measure_weighted(cy, cz, ridge_profile_weights(s->s, cw) ? cw : NULL, h_out, w_out);
 }
 
 // The ball-centre envelope is max(V, S): V(y) the upper envelope of the vertices' semicircles

@@ -3,28 +3,28 @@
 // contract's crest height and FWHM, measured on the fitted profile) at the truth.
 // Method: the synthetic cases of sim/synth/synth_cases.c, each at its own size and at a second size, pose
 // and grid (aspect ratio h / w changes the fit's orthogonal distances, so one size alone would not do);
-// the first of each on a grid along the ridge, the second across it at 61 deg.
-// Tolerances, relative: the issue asks for 0.1 % in h and w. The cosine (default member, s = 0) and the
-// gaussian (long-tailed end, s = -1) meet it (measured: cosine h -0.023 % / -0.018 %, w +0.074 % /
-// +0.070 %; gaussian h -0.001 % / +0.005 %, w +0.003 % / -0.020 %; the cosine on the grid along it at six
-// phases of the grid: h within 0.037 %, w +0.053 .. +0.083 %: the fit's least squares leaves out the
-// foot band, on which the cosine table reads w +0.045 % (tools/derive_profile_tables.py check); a table
-// derived without it read -0.011 .. +0.060 % here but let the fit report a step as a ridge:
-// core/ridge_profile.c). Before, with the paper's 11 control points, the
-// cosine read h +0.24 %: its crest sat on a knot (the centre control point), where a cubic B-spline's
-// third derivative jumps, so no table could take a cosine's crest; 12 points put the crest mid-span
-// (core/ridge_profile.c, where the tables' derivation is). The bead (s = 1) does NOT meet it: h -0.11 %, w
-// -0.18 % along (a grid row on its foot), h -0.17 %, w +0.13 % across; asserted at 0.2 % in h and 0.25 %
-// in w so that a regression shows: the table's worst reading is 0.20 % (rows on the foot: w -0.199 %,
-// tools/derive_profile_tables.py check) and the fit's stop adds some hundredths, as the cosine's w shows
-// (up to +0.083 % where its table reads 0.000 % on every point). Cause: a cubic B-spline with flat
-// wings cannot take a semicircle's vertical foot; its best member misses the circle by up to 0.5 % of h
-// near the foot and the misfit, seen through a scan's few rows (ten across this bead), moves h and w
-// with the grid's phase. The 11-point bead end met the base 1.5 % of h outside the circle's foot, so a row on the foot (here: 1.5 mm
-// = 5 x 0.3 mm) lay under its wall and pulled w in by 1.6 %; the 12-point end's table is chosen on the
-// worst reading over scans with and without a row on the foot (ridge_profile.c), which brought that case
-// to -0.20 % at the price of the grid across (-0.17 % from +0.02 %). Each figure fails for a family that
-// cannot reach the shape: the cosine-like bump alone reads the gaussian h -1.8 % w +2.4 %.
+// the first of each on a grid along the ridge, the second across it at 61 deg; the cosine at five more
+// phases of its grid, the bead at two more phases and two more sizes, grids and directions.
+// Tolerances, relative: the issue's 0.1 % in h and w, for every case. Measured:
+// - cosine (default member, s = 0): h +0.004 % / -0.006 %, w +0.038 % / +0.061 %; along it at six
+//   phases h within 0.051 %, w +0.038 .. +0.085 %: the fit's least squares leaves out the foot band, on
+//   which the cosine table reads w +0.045 % (tools/derive_profile_tables.py check); a table derived
+//   without it read -0.011 .. +0.060 % here but let the fit report a step as a ridge
+//   (core/ridge_profile.c). With the paper's 11 control points the cosine read h +0.24 %: its crest sat
+//   on a knot, where a cubic B-spline's third derivative jumps; 12 points put the crest mid-span.
+// - gaussian (long-tailed end, s = -1): h -0.007 % / +0.030 %, w -0.037 % / -0.002 %.
+// - bead (s = 1): along with a row on its foot h -0.010 %, w -0.029 %; across h +0.008 %, w +0.000 %;
+//   along at two more phases h +0.004 / -0.003 %, w +0.001 / +0.004 %; radius 1.05 mm on a 0.2 mm grid
+//   at 30 deg h -0.061 %, w +0.018 %; radius 2.1 mm on a 0.35 mm grid at 90 deg h -0.073 %,
+//   w +0.027 %. The bead end is rational (a NURBS: weights on the corner, shoulder and crest pair,
+//   core/ridge_profile.c) and lies within 3.7e-5 of the radius of the semicircle; its table reads
+//   every grid phase within 0.006 %, so what is left here is where the fit stops (s 0.998 .. 1.007).
+//   The plain cubic B-spline end before it could not take a semicircle's vertical foot: its best
+//   member missed the circle by 0.57 % of h near the foot, and seen through a scan's few rows (ten
+//   across this bead) the misfit moved h and w with the grid's phase: h -0.10 .. -0.16 %, w -0.21 ..
+//   +0.18 % on these six cases, each over 0.1 %.
+// Each figure fails for a family that cannot reach the shape: the cosine-like bump alone reads the
+// gaussian h -1.8 % w +2.4 %, and the plain B-spline bead end fails all six of the bead's.
 #include "tests/check.h"       // RUN, CHECK
 #include "tests/fit_harness.h" // fh_load, fh_config, fh_run, fh_compare
 
@@ -79,8 +79,18 @@ static void cosine_grid_phases(void) {
 }
 
 static void bead(void) {
-    static const bias_case b[] = {{"bead", 1.0, 1.0, 0.0, 0.3, 0.002, 0.0025, 0.0}, {"bead", 1.0, 1.0, 61.0, 0.25, 0.002, 0.0025, 0.0}};
+    static const bias_case b[] = {{"bead", 1.0, 1.0, 0.0, 0.3, 0.001, 0.001, 0.0}, {"bead", 1.0, 1.0, 61.0, 0.25, 0.001, 0.001, 0.0}};
     run_cases(b, 2);
+}
+
+// The bead on other grids: the 0.3 mm grid along it at two more phases (a row on the foot above, here
+// none), and two other sizes on other grids and directions.
+static void bead_grids(void) {
+    static const bias_case b[] = {{"bead", 1.0, 1.0, 0.0, 0.3, 0.001, 0.001, 0.1},
+                                  {"bead", 1.0, 1.0, 0.0, 0.3, 0.001, 0.001, 0.2},
+                                  {"bead", 0.7, 1.0, 30.0, 0.2, 0.001, 0.001, 0.0},
+                                  {"bead", 1.4, 1.0, 90.0, 0.35, 0.001, 0.001, 0.07}};
+    run_cases(b, 4);
 }
 
 int main(void) {
@@ -88,5 +98,6 @@ int main(void) {
     RUN(cosine);
     RUN(cosine_grid_phases);
     RUN(bead);
+    RUN(bead_grids);
     CHECK_EXIT();
 }

@@ -713,7 +713,7 @@ static void flat_end_is_trapezoid(void) {
     float hm, wm;
     CHECK(ridge_measure(&s, &hm, &wm) == CORE_OK);
     CHECK_NEAR(hm, h, 1e-3 * h); // the middle is exactly h; the flat top's highest point, beside it, 0.07 % above
-    CHECK_NEAR(wm, w, 0.005 * w);
+    CHECK_NEAR(wm, w, 1e-4 * w);
     CHECK(ridge_sample(&s, 64, &T1) == CORE_OK);
     double worst = 0.0;
     for (uint32_t k = 0; k < T1.prof_n; k++) {
@@ -730,21 +730,28 @@ static void flat_end_is_trapezoid(void) {
 }
 
 // Fullness s (ridge_shape.s): 0 is the cosine-like bump bit for bit; the outer bump points stay on the
-// base for every s (flat wings); s = 1 is close to a semicircle of radius h (its FWHM sqrt(3) h): every
-// point of the sampled profile within 0.02 h of the circle-on-base, FWHM within 0.5%, crest exactly h;
+// base for every s (flat wings); s = 1 is a semicircle of radius h (its FWHM sqrt(3) h) to 1e-4 h: every
+// point of the sampled profile (the rational end, ridge_profile_weights) within 1e-4 h of the
+// circle-on-base (measured 3.7e-5 h), FWHM within 1e-4, crest exactly h;
 // s outside [RIDGE_S_MIN, RIDGE_S_MAX] or not finite is refused.
 static void fullness_morph(void) {
     float cy0[RIDGE_PROFILE_CPS], cz0[RIDGE_PROFILE_CPS], cy[RIDGE_PROFILE_CPS], cz[RIDGE_PROFILE_CPS];
     ridge_profile_controls(2.1f, 2.7f, 10.0f, cy0, cz0);
     ridge_profile_controls_full(2.1f, 2.7f, 10.0f, 0.0f, cy, cz);
     CHECK(memcmp(cy0, cy, sizeof cy) == 0 && memcmp(cz0, cz, sizeof cz) == 0);
-    const float ss[] = {-1.0f, -0.5f, -0.1f, 0.25f, 0.5f, 0.75f, 1.0f, 1.5f, 2.0f};
-    for (int i = 0; i < 9; i++) {
+    const float ss[] = {-1.0f, -0.5f, -0.1f, 0.25f, 0.5f, 0.75f, 0.97f, 1.0f, 1.03f, 1.5f, 2.0f};
+    for (int i = 0; i < (int)(sizeof ss / sizeof ss[0]); i++) {
         ridge_profile_controls_full(2.1f, 2.7f, 10.0f, ss[i], cy, cz);
         for (int k = 1; k <= 3; k++) CHECK(cz[k] == 0.0f && cz[RIDGE_PROFILE_CPS - 1 - k] == 0.0f);
         for (unsigned k = 1; k < RIDGE_PROFILE_CPS; k++) CHECK(cy[k] >= cy[k - 1]);
-        // The crest mid-span between the crest pair: (z4 + 23 z5 + 23 z6 + z7) / 48 = h.
-        CHECK_NEAR((cz[4] + 23.0 * (cz[5] + cz[6]) + cz[7]) / 48.0, 2.1, 1e-5);
+        // The crest mid-span between the crest pair: (w4 z4 + 23 w5 z5 + 23 w6 z6 + w7 z7) / (w4 + 23 w5 +
+        // 23 w6 + w7) = h, with the rational weights (all 1 but near the bead, s = 1).
+        float cw[RIDGE_PROFILE_CPS];
+        bool rational = ridge_profile_weights(ss[i], cw);
+        CHECK(rational == (fabs(ss[i] - 1.0) < 0.05)); // the bead's window (ridge_profile.c)
+        for (unsigned k = 0; k < RIDGE_PROFILE_CPS; k++) CHECK(cw[k] > 0.0f && cw[k] == cw[RIDGE_PROFILE_CPS - 1 - k]);
+        CHECK_NEAR((cw[4] * cz[4] + 23.0 * (cw[5] * cz[5] + cw[6] * cz[6]) + cw[7] * cz[7]) /
+                       (cw[4] + 23.0 * (cw[5] + cw[6]) + cw[7]), 2.1, 1e-5);
     }
     const float h = 1.5f, w = (float)(sqrt(3.0) * 1.5);
     ridge_shape s;
@@ -753,7 +760,7 @@ static void fullness_morph(void) {
     float hm, wm;
     CHECK(ridge_measure(&s, &hm, &wm) == CORE_OK);
     CHECK_NEAR(hm, h, 1e-4 * h);
-    CHECK_NEAR(wm, w, 0.005 * w);
+    CHECK_NEAR(wm, w, 1e-4 * w);
     CHECK(ridge_sample(&s, 64, &T1) == CORE_OK);
     double worst = 0.0;
     for (uint32_t k = 0; k < T1.prof_n; k++) {
@@ -763,8 +770,8 @@ static void fullness_morph(void) {
         double d = dc < db ? dc : db;
         if (d > worst) worst = d;
     }
-    printf("  s = 1: FWHM %.4f (semicircle %.4f), worst distance to the semicircle %.4f h\n", wm, w, worst / h);
-    CHECK(worst < 0.02 * h);
+    printf("  s = 1: FWHM %.5f (semicircle %.5f), worst distance to the semicircle %.2e h\n", wm, w, worst / h);
+    CHECK(worst < 1e-4 * h);
     CHECK(ridge_a_over_w_min(RIDGE_S_MAX) == RIDGE_A_OVER_W_MIN);
     flat_end_is_trapezoid();
     // The long-tailed end needs wider wings: a at the default's least a is refused there, accepted at

@@ -6,16 +6,21 @@ its tests need no Python. Needs Debian's python3-numpy and python3-scipy (/usr/b
 
 The family (core/ridge_profile.c): a clamped uniform cubic B-spline of 12 control points; y of the end
 points +-a/2, five bump points per side at y = +-w * T[0..4] (outermost first) on the base (z = 0),
-the shoulder at z = T[5] * h, the crest pair at the z that puts the curve's middle at exactly h.
+the shoulder at z = T[5] * h, the crest pair at the z that puts the curve's middle at exactly h. The
+bead end (full) is rational (a NURBS): control points 3, 4, 5 (and their mirrors) carry weights
+PROFILE_FULL_LN_W (natural logarithms), every other point 1; the plain B-spline bead end before it
+(PROFILE_FULL_PLAIN, `derive full_plain`: the worst reading over bead_sets()) still ends
+the family's paths outside a narrow window about s = 1.
 A table T is judged as the fit judges it: a member of fixed T, free scale in h and w and base height,
 fitted by least squares of the orthogonal distances to the exact target profile; its READING is the
 height and the FWHM (ridge_measure) of that fitted member against the target's.
 
   check                 the readings of the tables now in core/ridge_profile.c (parsed from the file), on
                         the points the fit's least squares keeps and on every point
-  derive default|long|full|flat [--evals N] [--scratch]
+  derive default|long|full|full_plain|flat [--evals N] [--scratch]
                         Nelder-Mead on the table (start: the table in the file, or with --scratch the
-                        rms-best table of a free least-squares fit); prints the table as C
+                        rms-best table of a free least-squares fit); prints the table as C. full: the
+                        table and weights of the least largest distance to the semicircle (SLSQP)
   mids                  the middle controls of the morph's paths (the straight lines' means)
 
 Run from the repository's top folder: /usr/bin/python3 tools/derive_profile_tables.py check
@@ -33,23 +38,29 @@ KNOTS = np.r_[[0.0] * 4, np.arange(1, CPS - 3), [CPS - 3.0] * 4] / (CPS - 3.0)
 SOURCE = 'core/ridge_profile.c'
 
 
-def controls(tab, h=1.0, w=1.0, a=3.0):
+def controls(tab, h=1.0, w=1.0, a=3.0, wts=None):
+    """Control points (cy, cz) and weights cw; wts: the rational weights of points 3, 4, 5 (mirrored),
+    None for the plain B-spline (every weight 1)."""
     y0, y1, y2, y3, y4, sh = tab
     cy = np.array([-a / 2, -y0, -y1, -y2, -y3, -y4, y4, y3, y2, y1, y0, a / 2]) * np.r_[1, [w] * 10, 1]
+    w3, w4, w5 = (1.0, 1.0, 1.0) if wts is None else wts
+    cw = np.array([1, 1, 1, w3, w4, w5, w5, w4, w3, 1, 1, 1.0])
     zs = sh * h
-    zc = (48 * h - 2 * zs) / 46  # z(1/2) = (z4 + 23 z5 + 23 z6 + z7) / 48 = h
-    return cy, np.array([0, 0, 0, 0, zs, zc, zc, zs, 0, 0, 0, 0])
+    # z(1/2) = (w4 z4 + 23 w5 z5 + 23 w6 z6 + w7 z7) / (w4 + 23 w5 + 23 w6 + w7) = h
+    zc = (h * (2 * w4 + 46 * w5) - 2 * w4 * zs) / (46 * w5)
+    return cy, np.array([0, 0, 0, 0, zs, zc, zc, zs, 0, 0, 0, 0]), cw
 
 
-def curve(tab, h=1.0, w=1.0, a=3.0, n=6001):
-    cy, cz = controls(tab, h, w, a)
+def curve(tab, h=1.0, w=1.0, a=3.0, n=6001, wts=None):
+    cy, cz, cw = controls(tab, h, w, a, wts)
     t = np.linspace(0, 1, n)
-    return BSpline(KNOTS, cy, 3)(t), BSpline(KNOTS, cz, 3)(t)
+    den = BSpline(KNOTS, cw, 3)(t)
+    return BSpline(KNOTS, cw * cy, 3)(t) / den, BSpline(KNOTS, cw * cz, 3)(t) / den
 
 
-def measure(tab):
+def measure(tab, wts=None):
     """Height and FWHM of the member (h = w = 1), as ridge_measure reads them."""
-    y, z = curve(tab, n=400001)
+    y, z = curve(tab, n=400001, wts=wts)
     i = int(np.argmax(z))
     h = z[i]
     half = h / 2
@@ -133,21 +144,21 @@ def foot_cut(ys, zs, height, fwhm):
     return ys[keep], zs[keep]
 
 
-def reading(tab, kind, ys, zs, aspect=1.0, foot=True):
-    """(h error, FWHM error, rms) of the member of table tab fitted to the points (ys, zs * aspect)
-    the fit's least squares uses (the foot band left out; foot=False: every point)."""
+def reading(tab, kind, ys, zs, aspect=1.0, foot=True, wts=None):
+    """(h error, FWHM error, rms) of the member of table tab (and rational weights wts) fitted to the
+    points (ys, zs * aspect) the fit's least squares uses (the foot band left out; foot=False: every point)."""
     tab = np.asarray(tab, float)
     _, height, fwhm = target(kind, np.zeros(1))
     if foot:
         ys, zs = foot_cut(np.asarray(ys), np.asarray(zs), height, fwhm)
 
     def resid(p):
-        y, z = curve(tab, p[0], p[1], a=6.0 * max(1.0, tab[0]))
+        y, z = curve(tab, p[0], p[1], a=6.0 * max(1.0, tab[0]), wts=wts)
         return signed_distance(y, z + p[2], ys, zs * aspect)
 
     r = least_squares(resid, np.array([aspect, 1.0, 0.0]), x_scale=0.01, diff_step=1e-6,
                       xtol=1e-12, ftol=1e-12, gtol=1e-12)
-    hm, wm = measure(tab)
+    hm, wm = measure(tab, wts)
     rms = np.sqrt(np.mean(r.fun ** 2)) / aspect
     return r.x[0] * hm / (height * aspect) - 1, r.x[1] * wm / fwhm - 1, rms
 
@@ -196,7 +207,8 @@ def tables_in_source(path=SOURCE):
     default = np.r_[grab('PROFILE_Y_OVER_W'),
                     float(re.search(r'#define PROFILE_SHOULDER_OVER_H ([0-9.]+)f', text).group(1))]
     return {'default': default, 'long': grab('PROFILE_LONG'), 'full': grab('PROFILE_FULL'), 'flat': grab('PROFILE_FLAT'),
-            'full_mid': grab('PROFILE_FULL_MID'), 'long_mid': grab('PROFILE_LONG_MID')}
+            'full_mid': grab('PROFILE_FULL_MID'), 'long_mid': grab('PROFILE_LONG_MID'),
+            'full_w': np.exp(grab('PROFILE_FULL_LN_W')), 'full_plain': grab('PROFILE_FULL_PLAIN')}
 
 
 def scratch_start(kind, ymax):
@@ -216,14 +228,14 @@ def scratch_start(kind, ymax):
     return table_of(r.x[:6])
 
 
-KIND_OF_END = {'default': 'cosine', 'long': 'gaussian', 'full': 'bead', 'flat': 'trap'}
+KIND_OF_END = {'default': 'cosine', 'long': 'gaussian', 'full': 'bead', 'full_plain': 'bead', 'flat': 'trap'}
 
 
 def objective(end, ymax):
     """Objective of an end table: the readings at the truth first (h and FWHM errors over 5e-5), the
     rms second, on the dense target (+-1.6 w; the gaussian +-2.0 w, where it is 5e-4 of its crest); the bead end: the worst reading over bead_sets() over 1e-3, plus a tenth of the rms."""
     kind = KIND_OF_END[end]
-    sets = bead_sets() if end == 'full' else [dense(kind, 2.0 if end == 'long' else 1.6)]
+    sets = bead_sets() if end == 'full_plain' else [dense(kind, 2.0 if end == 'long' else 1.6)]
     rms0 = [None]
 
     def f(q):
@@ -231,7 +243,7 @@ def objective(end, ymax):
         if t[0] > ymax:
             return 1e9
         r = [reading(t, kind, ys, zs) for ys, zs in sets]
-        if end == 'full':
+        if end == 'full_plain':
             worst = max(max(abs(eh), abs(ew)) for eh, ew, _ in r)
             return (worst / 1e-3) ** 2 + 0.1 * (r[0][2] / 1e-3) ** 2
         eh, ew, rms = r[0]
@@ -246,12 +258,12 @@ def c_table(v):
     return '{' + ', '.join('%.6ff' % x for x in v) + '}'
 
 
-def report(name, tab, kind, sets):
+def report(name, tab, kind, sets, wts=None):
     """Each set's reading on the points the fit keeps, then on every point (as the tables in the file
     were derived)."""
     for label, (ys, zs) in sets:
-        eh, ew, rms = reading(tab, kind, ys, zs)
-        ah, aw, _ = reading(tab, kind, ys, zs, foot=False)
+        eh, ew, rms = reading(tab, kind, ys, zs, wts=wts)
+        ah, aw, _ = reading(tab, kind, ys, zs, foot=False, wts=wts)
         print('  %-8s %-9s %-23s h %+.3f %%  w %+.3f %%  rms %.2g   every point: h %+.3f %%  w %+.3f %%'
               % (name, kind, label, 100 * eh, 100 * ew, rms, 100 * ah, 100 * aw))
 
@@ -273,13 +285,52 @@ def check():
         eh, ew, _ = reading(t['flat'], 'trap%g' % flank, ys, zs)
         print('  flat     trapezoid flanks %.1f w       h %+.3f %%  w %+.3f %%' % (flank, 100 * eh, 100 * ew))
     labels = ['dense +-1.6 r', 'rows 0.2 r on the foot', 'rows 0.2 r phase 1/2', 'rows 0.13 r on the foot']
-    report('full', t['full'], 'bead', list(zip(labels, bead_sets())))
-    for side in ('full', 'long'):
-        mean = (t['default'] + t[side]) / 2
-        print('  %s_mid - straight line mean: max |diff| %.1e' % (side, np.abs(t[side + '_mid'] - mean).max()))
+    report('full', t['full'], 'bead', list(zip(labels, bead_sets())), wts=t['full_w'])
+    report('full', t['full'], 'bead', [('rows %.2f r phase %.2f' % (sp, ph), rows('bead', sp, ph))
+                                       for sp in (0.2, 0.13) for ph in (0.25, 0.33)], wts=t['full_w'])
+    print('  full: largest distance to the semicircle %.2e r' % np.abs(bead_deviation(t['full'], t['full_w'], 20001)).max())
+    for side, end in (('full', 'full_plain'), ('long', 'long')):
+        mean = (t['default'] + t[end]) / 2
+        print('  %s_mid - straight line mean to %s: max |diff| %.1e' % (side, end, np.abs(t[side + '_mid'] - mean).max()))
+
+
+def bead_deviation(tab, wts, n=1201):
+    """Signed distances between the member (h = 1, the table's y over w = sqrt(3): the FWHM of the
+    semicircle of radius 1) and that semicircle on the base, both ways: the member's points to the
+    target (radially on the arc, in z beside it), then the arc's points to the member's polyline."""
+    y, z = curve(tab, 1.0, np.sqrt(3), a=3.0 * np.sqrt(3), n=2 * n - 1, wts=wts)
+    y, z = y[:n], z[:n]  # the left half (the member is symmetric)
+    r = np.sqrt(y * y + z * z)
+    base = np.where(np.abs(y) >= 1, np.abs(z), np.hypot(np.abs(y) - 1, z))  # to the base beside the arc
+    d = np.where(np.abs(r - 1) < base, r - 1, np.where(r < 1, -base, base))
+    th = np.linspace(0, np.pi / 2, 200)
+    return np.r_[d, signed_distance(y, z, -np.cos(th), np.sin(th))]
+
+
+def derive_full(evals):
+    """The bead end: table and rational weights (points 3, 4, 5) of the member nearest the semicircle
+    everywhere (the least largest distance, SLSQP on the epigraph), from the file's end."""
+    t = tables_in_source()
+    p0 = np.r_[t['full'], np.log(t['full_w'])]
+
+    def unpack(p):
+        return p[:6], np.exp(p[6:9])
+
+    def cons(q):
+        d = bead_deviation(*unpack(q[:-1]))
+        return np.r_[q[-1] - d, q[-1] + d, np.diff(-q[:5])]  # |d| <= e; the y in order
+    e0 = np.abs(bead_deviation(*unpack(p0))).max()
+    print('start %s weights %s  largest distance %.3g' % (c_table(p0[:6]), c_table(np.exp(p0[6:])), e0), flush=True)
+    r = minimize(lambda q: q[-1], np.r_[p0, e0], method='SLSQP', constraints=[dict(type='ineq', fun=cons)],
+                 options=dict(maxiter=evals, ftol=1e-14))
+    tab, wts = unpack(r.x[:-1])
+    print('largest distance %.3g (dense %.3g)  table %s  weights %s' % (
+        np.abs(bead_deviation(tab, wts)).max(), np.abs(bead_deviation(tab, wts, 20001)).max(), c_table(tab), c_table(wts)))
 
 
 def derive(end, evals, scratch):
+    if end == 'full':
+        return derive_full(evals)
     # flat: the outermost point within 1.0 w before the FWHM scaling (1.103 w after it)
     ymax = {'long': 1.66, 'flat': 1.0}.get(end, 9.0)
     kind = KIND_OF_END[end]
@@ -296,9 +347,11 @@ def derive(end, evals, scratch):
 
 
 def mids():
+    """The middle controls: the straight lines' means to the long end and to the plain B-spline bead
+    end (PROFILE_FULL_PLAIN; the rational end PROFILE_FULL only enters near s = 1, core/ridge_profile.c)."""
     t = tables_in_source()
-    for side in ('full', 'long'):
-        print('PROFILE_%s_MID %s' % (side.upper(), c_table((t['default'] + t[side]) / 2)))
+    print('PROFILE_FULL_MID %s' % c_table((t['default'] + t['full_plain']) / 2))
+    print('PROFILE_LONG_MID %s' % c_table((t['default'] + t['long']) / 2))
 
 
 def main(argv):
