@@ -182,13 +182,15 @@ static void profile_line_init(profile_line *pl, const ridge_shape *s) {
     ridge_profile_controls_full(s->h, s->w, s->a, s->s, pl->cy, pl->cz);
     float cw[RIDGE_PROFILE_CPS], wy[RIDGE_PROFILE_CPS], wz[RIDGE_PROFILE_CPS];
     pl->rational = ridge_profile_weights(s->s, cw);
-    for (uint32_t i = 0u; i < RIDGE_PROFILE_CPS; i++) wy[i] = cw[i] * pl->cy[i], wz[i] = cw[i] * pl->cz[i];
+    if (pl->rational)
+        for (uint32_t i = 0u; i < RIDGE_PROFILE_CPS; i++) wy[i] = cw[i] * pl->cy[i], wz[i] = cw[i] * pl->cz[i];
     for (uint32_t k = 0u; k < PROFILE_SPANS; k++) {
         float b[SPLINE_ORDER];
         spline_span_bezier(pl->rational ? wy : pl->cy, RIDGE_PROFILE_CPS, k, b);
         bezier_to_power(b, pl->py[k]);
         spline_span_bezier(pl->rational ? wz : pl->cz, RIDGE_PROFILE_CPS, k, b);
         bezier_to_power(b, pl->pz[k]);
+        if (!pl->rational) continue;
         spline_span_bezier(cw, RIDGE_PROFILE_CPS, k, b);
         bezier_to_power(b, pl->pw[k]);
     }

@@ -174,7 +174,8 @@ void ridge_profile_controls_full(float h, float w, float a, float s, float cy[RI
     float zs = (s == 0.0f ? PROFILE_SHOULDER_OVER_H : profile_morph(s, PROFILE_BUMP_N)) * h;
     float zc = (48.0f * h - 2.0f * zs) / 46.0f;
     float cw[RIDGE_PROFILE_CPS];
-    if (ridge_profile_weights(s, cw)) zc = (h * (2.0f * cw[4] + 46.0f * cw[5]) - 2.0f * cw[4] * zs) / (46.0f * cw[5]);
+    if (bead_share(s) > 0.0f && ridge_profile_weights(s, cw))
+        zc = (h * (2.0f * cw[4] + 46.0f * cw[5]) - 2.0f * cw[4] * zs) / (46.0f * cw[5]);
     cz[4] = zs;
     cz[last - 4u] = zs;
     cz[5] = zc;
