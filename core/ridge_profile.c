@@ -98,6 +98,9 @@ static const float PROFILE_FLAT[PROFILE_TABLE_N] = {1.103028f, 0.617194f, 0.5911
 // fit of a bead scanned along a 0.3 mm grid with a row on its foot stopped at s 1.009 and read w
 // -0.17 %, since nothing scans the wall between the foot and 0.6 h there (the foot band is left out
 // too) and the first step towards the flat end traded with h and w on the rows left.
+// (Still -0.19 % on a 0.5 mm grid over it, three rows a radius; a plateau, the member held at the bead
+// over the first half of the window past it, read -0.08 % there but let corpus seed 2026 probe/24's
+// fit end elsewhere, w +51 %, inexact.)
 #define PROFILE_BEAD_WINDOW 0.05f
 static float bead_share(float s) {
     if (!(s > 1.0f - PROFILE_BEAD_WINDOW && s < 1.0f + PROFILE_BEAD_WINDOW)) return 0.0f;

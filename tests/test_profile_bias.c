@@ -23,6 +23,11 @@
 //   member missed the circle by 0.57 % of h near the foot, and seen through a scan's few rows (ten
 //   across this bead) the misfit moved h and w with the grid's phase: h -0.10 .. -0.16 %, w -0.21 ..
 //   +0.18 % on these six cases, each over 0.1 %.
+//   Not asserted, the limit left: the case's own 0.5 mm grid along it (three rows a radius, one on the
+//   foot) reads h -0.010 %, w -0.19 % (the plain end: h -0.18 %, w -0.44 %): nothing scans its wall
+//   between the foot and 0.75 h, and the fit stops past the bead (s 1.009), where the first step
+//   towards the flat end trades with h and w. Holding the member at the bead over the first half of
+//   the window past it read that grid w -0.08 % but turned corpus seed 2026 probe/24 inexact (w +51 %).
 // Each figure fails for a family that cannot reach the shape: the cosine-like bump alone reads the
 // gaussian h -1.8 % w +2.4 %, and the plain B-spline bead end fails all six of the bead's.
 #include "tests/check.h"       // RUN, CHECK
