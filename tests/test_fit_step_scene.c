@@ -3,8 +3,9 @@
 // Method: black box on the acceptance corpus's scans (sim/synth/synth_corpus.h, seeded: the same points
 // everywhere) that were reported as ridges: seed 11's neg_step/5 and neg_step/8, straight 0.30 mm
 // steps under 0.03 mm noise. Each came back "ok" with h 0.14-0.15 and w 3-5 mm, a flank missing and
-// excused as occluded though the scan had points there, in the other band. Refused now, with the reason
-// a user can act on; and a real occluded wall (seed 2026's laser/3, a flank share of 0.15) is still
+// excused as occluded though the scan had points there, in the other band. Refused now, with a reason
+// a user can act on (the flank claimed by another feature, or, with the template no wider than the gap
+// to the groove's band, the edge's fit collapsing); and a real occluded wall (seed 2026's laser/3, a flank share of 0.15) is still
 // measured.
 #include <string.h>                 // strstr
 #include "tests/check.h"            // RUN, CHECK
@@ -20,7 +21,10 @@ static void step_with_claimed_low_side_refused(void) {
         printf("  %s: %s\n", names[k], r.no_ridge_why ? r.no_ridge_why : "(reported)");
         CHECK(st == CORE_ERR_NO_RIDGE);
         CHECK(r.stop == FIT_STOP_NO_RIDGE);
-        CHECK(r.no_ridge_why && strstr(r.no_ridge_why, "points of another feature"));
+        // The edge's template stops at the groove candidate's band on the low side (its width: init_candidates.c's
+        // cand_room_to_neighbours), and its height collapses before the shape test: either refusal names what to do.
+        CHECK(r.no_ridge_why && (strstr(r.no_ridge_why, "points of another feature") ||
+                                 strstr(r.no_ridge_why, "the fit from the candidate's start fails")));
     }
 }
 

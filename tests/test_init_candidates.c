@@ -9,7 +9,7 @@
 // truth.
 #include "tests/check.h"                     // RUN, CHECK, CHECK_NEAR
 #include "tests/fit_harness.h"               // fh_state, fh_fit_auto_errors, fh_begin_auto
-#include "core/fit/init_candidates.h" // cand_select_feature
+#include "core/fit/init_candidates.h" // cand_select_feature, cand_room_to_neighbours
 
 static void set_cand(fit_candidate *c, float h0, float score) {
     memset(c, 0, sizeof *c);
@@ -113,10 +113,35 @@ static void laser_fringe_outliers(void) {
     }
 }
 
+// A candidate's template width a stops at the nearest other feature's band (FIT_OWN_W of its width
+// about its axis), at no less than 2.6 of its own width: seed 11's multi/1 (flat-topped ridges 5.6 mm
+// apart, w 3.3) started at a = 4 w, its wings over both neighbours' tops 2.3 mm above them, and M came
+// out over the plausibility limit for the right h and w. A noise extreme owns no band and stops none.
+static void template_width_stops_at_neighbours(void) {
+    fit_state *st = &fh_state;
+    st->cand_n = 3;
+    const float h0[3] = {2.5f, 2.27f, 0.1f}, across[3] = {0.0f, 8.0f, -4.0f};
+    for (uint32_t i = 0; i < 3u; i++) {
+        set_cand(&st->cand[i], h0[i], 100.0f - (float)i);
+        st->cand[i].w0 = 3.0f, st->cand[i].a = 12.0f;
+        st->cand_across[i] = across[i];
+        st->cand_tag[i] = (uint8_t)i;
+    }
+    cand_room_to_neighbours(st);
+    printf("  a: %.3f %.3f %.3f\n", st->cand[0].a, st->cand[1].a, st->cand[2].a);
+    CHECK_NEAR(st->cand[0].a, 10.0, 1e-5); // 2 (8 - 3): the noise extreme 4 mm away does not count
+    CHECK_NEAR(st->cand[1].a, 10.0, 1e-5);
+    CHECK_NEAR(st->cand[2].a, 7.8, 1e-5);  // 2 (4 - 3) = 2, floored at 2.6 w0
+    st->cand_n = 1, st->cand[0].a = 12.0f; // alone: its own width
+    cand_room_to_neighbours(st);
+    CHECK_NEAR(st->cand[0].a, 12.0, 1e-6);
+}
+
 int main(void) {
     RUN(noise_ridge_beside_groove);
     RUN(outlier_sliver_beside_groove);
     RUN(turned_over_part);
     RUN(laser_fringe_outliers);
+    RUN(template_width_stops_at_neighbours);
     CHECK_EXIT();
 }

@@ -183,6 +183,7 @@ static core_err starts(fit_state *st, fit_init_cursor *c) {
     }
     note_across(st, &c->g);
     cand_tag_owners(st, &c->g); // every candidate, the other polarity's too: they are not base either
+    cand_room_to_neighbours(st);
     if (cand_select_feature(st, st->cfg.feature) == 0u) {
         st->result.no_ridge_why = st->cfg.feature == FIT_FEATURE_GROOVE ? "no groove stands out of the base surface"
                                                                          : "no ridge stands out of the base surface";

@@ -67,7 +67,7 @@ static bool make_candidate(fit_state *st, const profile_geom *g, uint32_t kb, fl
     out->h0 = prom;
     out->w0 = w0;
     out->len = len;
-    out->a = fm_clampf(room, 2.6f * w0, 4.0f * w0);
+    out->a = fm_clampf(room, FIT_A_OVER_W0_MIN * w0, 4.0f * w0);
     out->score = st->noise_sigma > 0.0f ? fm_absf(prom) / st->noise_sigma : 0.0f;
     return true;
 }
@@ -250,6 +250,17 @@ void cand_tag_owners(fit_state *st, const profile_geom *g) {
             if (d < FIT_OWN_W * st->cand[i].w0 && d < best) best = d, owner = (int8_t)i;
         }
         st->sub_owner[j] = owner;
+    }
+}
+
+void cand_room_to_neighbours(fit_state *st) {
+    for (uint32_t j = 0; j < st->cand_n; j++) {
+        fit_candidate *c = &st->cand[j];
+        float gap = FIT_COST_INFEASIBLE;
+        for (uint32_t i = 0; i < st->cand_n; i++)
+            if (i != j && cand_is_feature(st, i))
+                gap = fm_minf(gap, fm_absf(st->cand_across[i] - st->cand_across[j]) - FIT_OWN_W * st->cand[i].w0);
+        c->a = fm_maxf(fm_minf(c->a, 2.0f * gap), FIT_A_OVER_W0_MIN * c->w0);
     }
 }
 

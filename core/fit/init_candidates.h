@@ -28,6 +28,16 @@ bool cand_is_feature(const fit_state *st, uint32_t i);
 // the others' points out of its footprint. cand_across must be current.
 #define FIT_OWN_W 1.0f
 void cand_tag_owners(fit_state *st, const profile_geom *g);
+// The template's total width a of each candidate reaches no further than the nearest other feature's
+// band (cand_is_feature, FIT_OWN_W of its width about its axis), and no less than FIT_A_OVER_W0_MIN of
+// its own width: a template whose flat wings lie over a neighbouring ridge stands where the scan is
+// not (the neighbour's top above it), and its M (the template-to-scan mean) counts that as misfit.
+// Seed 11's multi/1 (flat-topped ridges 1.7 w apart, a = 4 w) was measured right with M 1.01 times
+// the plausibility limit; 0.63 now (AUTO's start floors a at 3 w). At seeds 2026, 7, 11 no corpus
+// verdict moves; the multi cases' M falls by up to 56 %, their h and w move by 0.6 % at most.
+// cand_across must be current.
+#define FIT_A_OVER_W0_MIN 2.6f
+void cand_room_to_neighbours(fit_state *st);
 // Keeps the candidates of the feature inspected, each with its normal out of the part: RIDGE those
 // standing up from +z (or, when no feature among them (cand_is_feature, and a score of at least
 // FIT_CAND_REL_MIN of the most significant one's) does, the scan read from the other side: a part
