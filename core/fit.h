@@ -256,7 +256,9 @@ core_err fit_begin(fit_state *st, const fit_config *cfg, const bins *scan);
 //                            or within 3 of its own sigmas, no ridge shape (a flank missing with the base
 //                            not level, a step), too little explained, as wide or tall as the scan, narrower
 //                            than two spacings, not followed by the surface, the other polarity than
-//                            cfg.feature; for AUTO also M beyond 5x the noise (or half spacing, or 5 % of h),
+//                            cfg.feature; for AUTO also M beyond 5x the noise combined with 0.38 spacing
+//                            (over the best 90 % of the template's points; over all of them with the base
+//                            unseen on one side; without one flank with the base level on both sides),
 //                            an h or w uncertainty of w/2 or more (core/fit/fit_no_ridge.c; the result's
 //                            no_ridge_why says which)
 // @retval CORE_ERR_STATE     fit_begin did not succeed

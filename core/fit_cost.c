@@ -792,6 +792,7 @@ core_err fit_footprint_evidence(fit_state *st, const float v[FIT_PARAMS_MAX], fi
     for (uint32_t k = 0; k < 2u; k++) ev->flank_column[k] = ev->flank_claimed[k] = 0u;
     ev->ms_feature = ev->ms_base = -1.0f;
     ev->count = 0;
+    ev->crest[0] = ev->crest[1] = 0u;
     pose ps;
     if (!feasible(st, v, &ps)) return CORE_OK;
     if (!footprint_covers(st, &ps, v)) footprint_gather(st, &ps, v);
@@ -806,6 +807,7 @@ core_err fit_footprint_evidence(fit_state *st, const float v[FIT_PARAMS_MAX], fi
     footprint_frame f;
     footprint_frame_of(v, &f);
     float sf = 0.0f, sb = 0.0f, level[2] = {0.0f, 0.0f}, across[2] = {0.0f, 0.0f};
+    float sg = v[FIT_H] < 0.0f ? -1.0f : 1.0f, half_h = 0.5f * fm_absf(v[FIT_H]);
     uint32_t count = 0, explained = 0;
     for (uint32_t j = 0; j < st->fp_n; j++) {
         float l[3], ly, lz;
@@ -819,6 +821,7 @@ core_err fit_footprint_evidence(fit_state *st, const float v[FIT_PARAMS_MAX], fi
         uint32_t side = ly < 0.0f ? 0u : 1u;
         if (ay >= FIT_ZONE_BASE * w) ev->zone[side * 2u] += 1u, level[side] += lz, across[side] += ly;
         else if (ay >= FIT_ZONE_FLANK_LO * w && ay <= FIT_ZONE_FLANK_HI * w) ev->zone[side * 2u + 1u] += 1u;
+        else if (ay < FIT_ZONE_FLANK_LO * w) ev->crest[0] += 1u, ev->crest[1] += lz * sg < half_h ? 1u : 0u;
     }
     ev->count = count;
     ev->neighbours = st->fp_owned;

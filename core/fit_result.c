@@ -201,7 +201,7 @@ static core_err final_decide(fit_state *st, const float v[FIT_PARAMS_MAX]) {
     st->evidence = ev;
     no_ridge_in in = {.ev = ev, .measured = st->fin.measured, .h = r->h, .w = r->w, .h_sigma = r->h_sigma,
                       .w_sigma = r->w_sigma, .h_determined = st->fin.h_determined, .rms_fp = fm_sqrtf(st->fin.ms_fp),
-                      .M_trim = r->M_trim, .M_occluded = st->fin.M_occluded,
+                      .M = r->M, .M_trim = r->M_trim, .M_occluded = st->fin.M_occluded,
                       .noise = st->noise_sigma, .spacing = st->spacing, .extent = st->extent, .zspan = st->zspan,
                       .feature = st->cfg.feature, .automatic = st->cfg.strategy == FIT_STRATEGY_AUTO};
     const char *why = fit_no_ridge_reason(&in);

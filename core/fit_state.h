@@ -133,6 +133,8 @@ typedef struct fit_evidence {
     uint32_t flank_column[2];  // subset points over each flank zone [y<0, y>0], whoever's band they lie in
     uint32_t flank_claimed[2]; // those of them in other candidates' bands: a flank the scanner did not see
                                // has none, one that another band claimed has them
+    uint32_t crest[2];   // footprint points over the crest (|y| < FIT_ZONE_FLANK_LO w), and those of them
+                         // nearer the base than half the template's height
 } fit_evidence;
 
 // A starting point for one run.

@@ -12,6 +12,7 @@
 #define FIT_ZONE_POINTS_MIN 3u   // nor one missing a flank or a base side (points in each zone, at least)
 #define FIT_ZONE_SHARE_MIN 0.15f // and at least this share of the same zone on the other side
 #define FIT_FLANK_CLAIMED_MAX 0.5f // nor one a flank of which lies mostly in another candidate's band
+#define FIT_CREST_LOW_MAX 0.15f  // nor one over whose crest more than this share of the scan lies at the base
 #define FIT_LEVEL_K 3.0f         // base sides level: within this many noise sigmas (or FIT_LEVEL_H of |h|)
 #define FIT_LEVEL_H 0.1f
 #define FIT_STEP_H 0.5f          // base sides differing by this fraction of |h| (plus the noise): a step
@@ -86,6 +87,16 @@ static const char *shape_reason(const no_ridge_in *in) {
         fm_absf(ev->base_level[1] - ev->base_level[0]) > FIT_TILT_MAX * arm + FIT_LEVEL_K * in->noise)
         return "the template leans on the base (its two sides stand at different heights: a wrong normal; "
                "crop the scan to the feature and the base beside it, or give --start)";
+    // The scan under the crest nearer the base than half the height over part of the template's length:
+    // the template bridges features apart, not one ridge (seed 28's neg_clutter/2: a 22 mm template along
+    // a chain of blocks, 41 of its crest's 121 footprint points, 34 %, on the floor between them; its M,
+    // 0.96 of the limit without a flank, passed as a wall in the scanner's shadow). Corpus successes at
+    // seeds 2026, 7, 11 reach 5.9 % (3 of 51: a laser's outliers), the noise cases (to a fifth of h)
+    // 3.6 %; a hole under the crest (a turntable's blind centre) holds no points at all.
+    if (ev->crest[0] >= FIT_ZONE_POINTS_MIN && (float)ev->crest[1] > FIT_CREST_LOW_MAX * (float)ev->crest[0])
+        return "no ridge shape: the scan under the template's crest lies at the base over part of its length "
+               "(features apart in a row, or a template off the feature; crop the scan to the feature, or give "
+               "--start)";
     return 0;
 }
 
@@ -119,16 +130,29 @@ const char *fit_no_ridge_reason(const no_ridge_in *in) {
     // Nor is a template the scan under it does not follow: surface residuals comparable to h.
     if (in->rms_fp > FIT_FOLLOW_MAX * fm_absf(in->h)) return "the surface under the template does not follow it";
     // Template surface far from every scan point: it stands where nothing was measured. Over the best
-    // 90 % of its points (M_trim): an occluded wall leaves a strip of the template without points
-    // and is accepted; a template across clutter or off the data is not.
+    // 90 % of its points (M_trim): an occluded wall leaves a strip of the template without points, a
+    // turntable's blind centre a hole under it (test_uncertainty's laser scans: M_trim up to 0.96 of
+    // the limit, M 1.6; noise-free, judged without a flank as below, M_trim 1.00), and is accepted; a
+    // template across clutter or off the data is not.
     // With both sides of the base present at one level, a wall in the scanner's shadow is the likely
     // cause of an empty strip, up to a whole flank: M is judged without that flank's share.
+    // With the base unseen on one side (and no neighbour there), nothing holds the template's extent on
+    // that side to the data, and the tenth M_trim leaves out may be its overhang past the scan's edge:
+    // M is judged over all its points. Seed 37's neg_clutter/3, a block's edge at the scan's edge read
+    // as h 5.6 w 4.7 on a 0.92 mm grid, its far side 3.4 mm past the last points, base points 3 and 0:
+    // M_trim 0.88 of the limit, M 1.10. Corpus successes with a base side empty (coverage/3, /12, /18,
+    // /24 at seeds 2026, 7, 11) reach M 0.51 of it.
+    const fit_evidence *ev = &in->ev;
+    bool one_sided = (ev->zone[0] < FIT_ZONE_POINTS_MIN || ev->zone[2] < FIT_ZONE_POINTS_MIN) &&
+                     ev->neighbours < FIT_ZONE_POINTS_MIN;
     float sampling = FIT_M_SPACING * in->spacing;
     float m_lim = FIT_M_K * fm_sqrtf(in->noise * in->noise + sampling * sampling);
-    float m_judged = base_both_sides_level(in) ? in->M_occluded : in->M_trim;
+    float m_judged = base_both_sides_level(in) ? in->M_occluded : one_sided ? in->M : in->M_trim;
     if (in->automatic && !(m_judged <= m_lim))
-        return "the template stands where the scan has no points (its mean distance to the scan is many "
-               "times the noise and spacing; crop the scan to the feature or give --start)";
+        return one_sided ? "the template stands where the scan has no points, on its side without base (past the "
+                           "scan's edge or a step's; scan a wider region around the feature, or give --start)"
+                         : "the template stands where the scan has no points (its mean distance to the scan is many "
+                           "times the noise and spacing; crop the scan to the feature or give --start)";
     if (in->feature == FIT_FEATURE_RIDGE && !(in->h > 0.0f)) return "the fitted feature is a groove (use --feature groove or any)";
     if (in->feature == FIT_FEATURE_GROOVE && !(in->h < 0.0f)) return "the fitted feature is a ridge (use --feature ridge or any)";
     // An undetermined sigma (flat objective in h at the optimum) alone does not make it no ridge.

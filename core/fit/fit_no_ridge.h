@@ -19,7 +19,8 @@ typedef struct no_ridge_in {
     float h_sigma, w_sigma; // their uncertainties
     bool h_determined;      // h_sigma came from a positive curvature (else it is |h|)
     float rms_fp;           // rms of the footprint's point-to-surface residuals
-    float M_trim;           // mean template-to-scan distance of the best 90 % of the full template's points
+    float M;                // mean template-to-scan distance over all the template's points (as reported)
+    float M_trim;           // the same over the best 90 % of them
     float M_occluded;       // the same without one flank's points (fit_m_without_flank): an occluded wall
     float noise, spacing;   // the scan's noise sigma and point spacing
     float extent, zspan;    // the scan's in-plane extent and height span
