@@ -205,7 +205,6 @@ void ridge_profile_point(const float cy[RIDGE_PROFILE_CPS], const float cz[RIDGE
     *z = N[0] * cz[f] + N[1] * cz[f + 1u] + N[2] * cz[f + 2u] + N[3] * cz[f + 3u];
 }
 
-
 // Samples of the curve the measure scans before refining (per span: the crest and the half-height
 // crossings are bracketed between neighbouring samples), and the refinement steps (each bisection
 // halves the bracket, 1/64 * 2^-30 is below float resolution of t).

@@ -23,11 +23,16 @@
 #define FIT_M_SPACING 0.38f      // has no points; the noise there combines sigma with M's sampling floor,
                                  // the mean distance to the nearest node of a square grid (0.38 spacing)
 
+// Base points on both sides of the template (each base zone FIT_ZONE_POINTS_MIN at least).
+static bool base_both_sides(const fit_evidence *ev) {
+    return ev->zone[0] >= FIT_ZONE_POINTS_MIN && ev->zone[2] >= FIT_ZONE_POINTS_MIN;
+}
+
 // Both sides of the base present and at one level: a ridge or groove whose flank the scanner could
 // not see (occlusion), not a step (whose sides differ by its height) or the part's edge (one side).
 static bool base_both_sides_level(const no_ridge_in *in) {
     const fit_evidence *ev = &in->ev;
-    if (ev->zone[0] < FIT_ZONE_POINTS_MIN || ev->zone[2] < FIT_ZONE_POINTS_MIN) return false;
+    if (!base_both_sides(ev)) return false;
     float tol = fm_maxf(FIT_LEVEL_K * in->noise, FIT_LEVEL_H * fm_absf(in->h));
     return fm_absf(ev->base_level[0] - ev->base_level[1]) <= tol;
 }
@@ -143,8 +148,7 @@ const char *fit_no_ridge_reason(const no_ridge_in *in) {
     // M_trim 0.88 of the limit, M 1.10. Corpus successes with a base side empty (coverage/3, /12, /18,
     // /24 at seeds 2026, 7, 11) reach M 0.51 of it.
     const fit_evidence *ev = &in->ev;
-    bool one_sided = (ev->zone[0] < FIT_ZONE_POINTS_MIN || ev->zone[2] < FIT_ZONE_POINTS_MIN) &&
-                     ev->neighbours < FIT_ZONE_POINTS_MIN;
+    bool one_sided = !base_both_sides(ev) && ev->neighbours < FIT_ZONE_POINTS_MIN;
     float sampling = FIT_M_SPACING * in->spacing;
     float m_lim = FIT_M_K * fm_sqrtf(in->noise * in->noise + sampling * sampling);
     float m_judged = base_both_sides_level(in) ? in->M_occluded : one_sided ? in->M : in->M_trim;
